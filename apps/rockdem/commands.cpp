@@ -1,0 +1,278 @@
+#include "commands.hpp"
+
+#include "dem/input.hpp"
+#include "dem/output.hpp"
+#include "dem/packing.hpp"
+#include "dem/uniaxial_test.hpp"
+
+#include <nlohmann/json.hpp>
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace rockdem {
+
+namespace {
+
+void set_threads(int threads) {
+  if (threads > 0) omp_set_num_threads(threads);
+}
+
+int threads_in_use() { return omp_get_max_threads(); }
+
+void log(const std::string& m) { std::cerr << m << "\n"; }
+
+void write_json(const fs::path& path, const json& j) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error("cannot write '" + tmp.string() + "'");
+    out << std::setw(2) << j << "\n";
+  }
+  fs::rename(tmp, path);
+}
+
+json packing_json(const dem::PackingReport& r) {
+  return {{"expansion_stages", r.stages},
+          {"steps", r.steps},
+          {"unbalanced_force_ratio", r.unbalanced_force_ratio},
+          {"max_overlap_ratio", r.max_overlap_ratio},
+          {"porosity", r.porosity},
+          {"nominal_porosity", r.nominal_porosity},
+          {"mean_radius_mm", r.mean_radius * 1e3},
+          {"radius_ratio", r.radius_ratio},
+          {"mean_coordination", r.mean_coordination},
+          {"wall_s", r.wall_s}};
+}
+
+dem::Particles specimen(const dem::Parameters& p, const fs::path& out, json& packing_info) {
+  dem::PackingReport rep;
+  dem::Particles s = dem::make_specimen(p, &rep, log);
+  if (p.specimen.file.empty() && p.specimen.packing == dem::PackingKind::random) {
+    packing_info = packing_json(rep);
+    std::ostringstream os;
+    os << "packing: " << s.size() << " spheres, porosity " << rep.porosity << ", mean radius "
+       << rep.mean_radius * 1e3 << " mm, r_max/r_min " << rep.radius_ratio << ", unbalanced force ratio "
+       << rep.unbalanced_force_ratio << ", max overlap " << rep.max_overlap_ratio << " (" << rep.steps
+       << " steps, " << rep.wall_s << " s)";
+    log(os.str());
+  } else {
+    packing_info = {{"source", p.specimen.file.empty() ? "fcc" : p.specimen.file}};
+  }
+  dem::save_packing((out / "packing.csv").string(), s, p.specimen);
+  return s;
+}
+
+// Progress on stderr, VTK frames in DIR/vtk, collected by DIR/rockdem.pvd.
+class RunObserver : public dem::TestObserver {
+public:
+  explicit RunObserver(fs::path out) : out_(std::move(out)), pvd_(out_ / "rockdem.pvd") {
+    fs::create_directories(out_ / "vtk");
+    tty_ = isatty(fileno(stderr));
+    start_ = std::chrono::steady_clock::now();
+  }
+  void on_sample(const dem::Simulation&, const dem::HistoryRow& row, double fraction) override {
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    if (elapsed - last_ < (tty_ ? 0.5 : 10.0)) return;
+    last_ = elapsed;
+    const double eta = fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
+    const int width = 30, filled = static_cast<int>(fraction * width);
+    std::ostringstream os;
+    os << "[" << std::string(filled, '#') << std::string(width - filled, '.') << "] " << std::fixed
+       << std::setprecision(0) << 100 * fraction << "% strain " << std::setprecision(5) << row.axial_strain
+       << " stress " << std::setprecision(1) << 0.5e-6 * (row.stress_top + row.stress_bottom) << " MPa, broken "
+       << row.n_tensile + row.n_shear << ", ETA " << std::setprecision(0) << eta << " s (upper bound)";
+    std::cerr << (tty_ ? "\r" : "") << os.str() << (tty_ ? "   " : "\n") << std::flush;
+  }
+  void on_frame(const dem::Simulation& sim, double) override {
+    char name[64];
+    std::snprintf(name, sizeof name, "particles_%05d.vtu", frame_);
+    dem::write_particles_vtu(out_ / "vtk" / name, sim);
+    pvd_.add(sim.time(), 0, std::string("vtk/") + name);
+    std::snprintf(name, sizeof name, "contacts_%05d.vtu", frame_);
+    dem::write_contacts_vtu(out_ / "vtk" / name, sim);
+    pvd_.add(sim.time(), 1, std::string("vtk/") + name);
+    ++frame_;
+  }
+  void on_finish(const dem::Simulation&, const dem::TestResult&) override {
+    if (tty_) std::cerr << "\n";
+  }
+
+private:
+  fs::path out_;
+  dem::PvdSeries pvd_;
+  bool tty_ = false;
+  std::chrono::steady_clock::time_point start_;
+  double last_ = -1e9;
+  int frame_ = 0;
+};
+
+// A failed run must not look like a result: its files move to DIR/failed_run with the reason.
+void quarantine(const fs::path& out, const std::string& reason) {
+  const fs::path failed = out / "failed_run";
+  fs::remove_all(failed);
+  fs::create_directories(failed);
+  for (const auto& e : fs::directory_iterator(out)) {
+    if (e.path() == failed) continue;
+    fs::rename(e.path(), failed / e.path().filename());
+  }
+  std::ofstream(failed / "error.txt") << reason << "\n";
+}
+
+}  // namespace
+
+std::string keys_help() {
+  std::ostringstream os;
+  for (const dem::KeyDescription& k : dem::describe_keys())
+    os << "  " << std::left << std::setw(36) << k.key << " " << k.help << "; " << k.type << " " << k.range
+       << ", default " << (k.default_value.empty() ? "\"\"" : k.default_value) << "\n";
+  return os.str();
+}
+
+int pack(const CommonOptions& o) {
+  const dem::Parameters p = dem::read_parameters(o.input, o.overrides);
+  set_threads(o.threads);
+  const fs::path out(o.out);
+  fs::create_directories(out);
+  json info;
+  const dem::Particles s = specimen(p, out, info);
+  json j = {{"n_particles", s.size()}, {"packing", info}, {"parameters", json::parse(dem::parameters_as_json(p))}};
+  write_json(out / "packing.json", j);
+  std::cout << "wrote " << (out / "packing.csv").string() << " (" << s.size() << " spheres)\n";
+  return 0;
+}
+
+int run(const CommonOptions& o) {
+  const dem::Parameters p = dem::read_parameters(o.input, o.overrides);
+  set_threads(o.threads);
+  const fs::path out(o.out);
+  fs::create_directories(out);
+  fs::remove(out / "summary.json");
+  json packing_info;
+  dem::Particles s = specimen(p, out, packing_info);
+  auto sim = dem::make_bonded_simulation(std::move(s), p);
+  RunObserver observer(out);
+  dem::TestResult r;
+  try {
+    r = dem::run_uniaxial_compression(*sim, p, &observer);
+  } catch (const dem::InstabilityError& e) {
+    dem::write_history_csv(out / "history.csv", {});
+    quarantine(out, e.what());
+    std::cerr << "\nrockdem: " << e.what() << " (outputs moved to " << (out / "failed_run").string() << ")\n";
+    return 3;
+  }
+  dem::write_history_csv(out / "history.csv", r.history);
+  dem::write_failures_csv(out / "cracks.csv", sim->failures());
+  const dem::MacroProperties& m = r.macro;
+  json j = {
+      {"test", "uniaxial"},
+      {"E_GPa", m.E_tangent * 1e-9},
+      {"E_secant_GPa", m.E_secant * 1e-9},
+      {"nu", m.nu},
+      {"peak_axial_stress_MPa", m.peak_stress * 1e-6},
+      {"strain_at_peak", m.strain_at_peak},
+      {"crack_initiation_stress_MPa", r.crack_initiation_stress * 1e-6},
+      {"n_particles", r.n_particles},
+      {"n_bonds", r.n_bonds_initial},
+      {"n_bonds_final", r.n_bonds_final},
+      {"n_tensile_failures", sim->n_failures(dem::FailureMode::tensile)},
+      {"n_shear_failures", sim->n_failures(dem::FailureMode::shear)},
+      {"n_residual_slips", sim->n_failures(dem::FailureMode::residual)},
+      {"steps", r.steps},
+      {"wall_s", r.wall_s},
+      {"time_step_s", r.time_step},
+      {"density_scaling", p.integration.density_scaling},
+      {"local_damping", p.integration.local_damping},
+      {"strain_rate_per_s", p.test.strain_rate},
+      {"stop_reason", r.stop_reason},
+      {"specimen_height_mm", r.height0 * 1e3},
+      {"threads", threads_in_use()},
+      {"version", ROCKDEM_VERSION},
+      {"packing", packing_info},
+      {"parameters", json::parse(dem::parameters_as_json(p))},
+  };
+  write_json(out / "summary.json", j);
+  std::cout << std::setprecision(4) << "uniaxial: E " << m.E_tangent * 1e-9 << " GPa (secant "
+            << m.E_secant * 1e-9 << "), nu " << m.nu << ", peak " << m.peak_stress * 1e-6 << " MPa at strain "
+            << m.strain_at_peak << "; " << sim->n_failures(dem::FailureMode::tensile) << " tensile, "
+            << sim->n_failures(dem::FailureMode::shear) << " shear failures; " << r.steps << " steps in "
+            << r.wall_s << " s (" << r.stop_reason << ")\n"
+            << "wrote " << (out / "summary.json").string() << "\n";
+  return 0;
+}
+
+int bench(const CommonOptions& o, const BenchOptions& b) {
+  dem::Parameters p = dem::read_parameters(o.input, o.overrides);
+  if (!b.packing.empty()) p.specimen.file = b.packing;
+  const fs::path out(o.out);
+  fs::create_directories(out);
+  json packing_info;
+  const dem::Particles s = specimen(p, out, packing_info);
+  std::vector<int> counts;
+  if (o.threads > 0)
+    counts = {o.threads};
+  else
+    counts = {1, omp_get_num_procs() > 1 ? 2 : 1};
+  if (counts.size() == 2 && counts[0] == counts[1]) counts.pop_back();
+  json runs = json::array();
+  std::cout << "bench: bonded specimen in its elastic stage (uniaxial loading at "
+            << p.test.strain_rate << " 1/s), " << b.steps << " timed steps\n";
+  std::cout << "threads  particles  bonds   particle-steps/s   force_ns/p-step  integr_ns/p-step  neigh_ns/p-step\n";
+  json last;
+  for (const int t : counts) {
+    omp_set_num_threads(t);
+    auto sim = dem::make_bonded_simulation(s, p);
+    double z_lo = 1e300, z_hi = -1e300;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      z_lo = std::min(z_lo, s.position[i].z() - s.radius[i]);
+      z_hi = std::max(z_hi, s.position[i].z() + s.radius[i]);
+    }
+    sim->add_wall(dem::make_plane(dem::Vec3(0, 0, z_lo), dem::Vec3::UnitZ(), p.contact.E_c, p.contact.ks_kn, 0.0));
+    const std::size_t top =
+        sim->add_wall(dem::make_plane(dem::Vec3(0, 0, z_hi), -dem::Vec3::UnitZ(), p.contact.E_c, p.contact.ks_kn, 0.0));
+    sim->walls()[top].velocity = dem::Vec3(0, 0, -p.test.strain_rate * (z_hi - z_lo));
+    sim->update_time_step();
+    sim->run(200);  // warm-up
+    sim->reset_timers();
+    const auto t0 = std::chrono::steady_clock::now();
+    sim->run(b.steps);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double ps = static_cast<double>(s.size()) * b.steps;
+    const dem::StepTimers& tm = sim->timers();
+    const double rate = ps / wall;
+    std::cout << std::setw(7) << t << std::setw(11) << s.size() << std::setw(8) << sim->n_bonds() << std::setw(19)
+              << std::setprecision(4) << rate << std::setw(17) << std::setprecision(3) << 1e9 * tm.force_s / ps
+              << std::setw(18) << 1e9 * tm.integration_s / ps << std::setw(17) << 1e9 * tm.neighbour_s / ps << "\n";
+    last = {{"threads", t},
+            {"particle_steps_per_s", rate},
+            {"n_particles", s.size()},
+            {"n_bonds", sim->n_bonds()},
+            {"n_contact_list", sim->contacts().size()},
+            {"steps", b.steps},
+            {"wall_s", wall},
+            {"force_s", tm.force_s},
+            {"integration_s", tm.integration_s},
+            {"neighbour_s", tm.neighbour_s},
+            {"neighbour_rebuilds", sim->n_neighbour_rebuilds()},
+            {"time_step_s", sim->time_step()}};
+    runs.push_back(last);
+  }
+  json j = last;
+  j["runs"] = runs;
+  j["packing"] = packing_info;
+  write_json(out / "summary.json", j);
+  return 0;
+}
+
+}  // namespace rockdem

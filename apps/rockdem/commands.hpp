@@ -1,0 +1,25 @@
+// The subcommands of `rockdem`: pack, run, bench. main.cpp only parses the command line.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace rockdem {
+
+struct CommonOptions {
+  std::string input;                  // YAML/JSON input file (empty: defaults)
+  std::vector<std::string> overrides; // --set section.key=value
+  std::string out = "rockdem-out";
+  int threads = 0;                    // 0: all cores
+};
+
+int pack(const CommonOptions& o);
+int run(const CommonOptions& o);
+struct BenchOptions {
+  long steps = 2000;
+  std::string packing;  // reuse a saved packing
+};
+int bench(const CommonOptions& o, const BenchOptions& b);
+std::string keys_help();
+
+}  // namespace rockdem

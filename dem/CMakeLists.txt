@@ -1,0 +1,21 @@
+# The bonded-sphere engine. Depends on Eigen and OpenMP only (no deal.II in the hot path).
+add_library(dem
+  src/contact_list.cpp
+  src/measurement.cpp
+  src/neighbor_search.cpp
+  src/packing.cpp
+  src/simulation.cpp
+  src/uniaxial_test.cpp
+  src/wall.cpp
+)
+target_include_directories(dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX rockdem_flags)
+
+# Input (YAML/JSON) and output (VTK XML, CSV): kept out of the engine target so the engine builds
+# against Eigen alone.
+add_library(dem_io
+  src/input.cpp
+  src/output.cpp
+)
+target_link_libraries(dem_io PUBLIC dem yaml-cpp nlohmann_json::nlohmann_json
+  VTK::CommonCore VTK::CommonDataModel VTK::IOXML)

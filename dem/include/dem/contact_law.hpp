@@ -1,0 +1,232 @@
+// The contact model of Wang & Tonon (2009), Sections 2.1-2.3, as plain inline functions.
+//
+// Split as in YADE's pipeline (geometry / properties at creation / law per step), without run-time
+// dispatch: there is one law.
+//   - contact_properties():  K_n, K_s, strengths, set once when a contact is born (Sec. 2.1, 4.1, Eq. 4)
+//   - pair_geometry():       normal, distance, contact point, relative velocity at the contact point
+//   - carry_shear_displacement(): keeps the stored shear vector on the moving contact plane (Sec. 2.2)
+//   - apply_contact_law():   Eq. 1 normal force, Eq. 2 incremental shear force, Eqs. 4-5 failure
+// Eq. 3 (moments at the contact point) is applied where the forces are gathered onto the spheres
+// (dem/simulation.cpp) from the shear force and the two lever arms returned here.
+//
+// Sign conventions: n points from sphere A to sphere B; F_n > 0 is compression. The paper writes Eq. 1
+// as the force "acting on sphere A" with the same n; physically a compressed contact pushes A along -n,
+// which is what is implemented (the force on B is +F_n n).
+#pragma once
+
+#include "dem/parameters.hpp"
+#include "dem/particles.hpp"
+
+#include <cmath>
+#include <cstdint>
+
+namespace dem {
+
+// The per-contact functions run in the innermost loop: always inlined into it.
+#define DEM_HOT_INLINE inline __attribute__((always_inline))
+
+// A contact's life (Section 2.3). Every pair in the contact list is in one of these states.
+enum class BondState : std::uint8_t {
+  bonded = 0,       // intact: tension up to T A_c, shear up to c A_c + F_n tan(phi)
+  cohesionless = 1, // broken in tension: no tension, no cohesion, friction phi
+  residual = 2,     // broken in shear (or formed after packing): no tension, friction phi_r
+  separated = 3,    // a neighbour pair not in contact: no force; it becomes `residual` on touch
+};
+
+enum class FailureMode : std::uint8_t {
+  none = 0,
+  tensile = 1,   // a bond breaks in tension (Eq. 4 limit)
+  shear = 2,     // a bond breaks in shear (Eq. 5 limit)
+  residual = 3,  // a contact broken in tension first slides: friction drops to phi_r (Sec. 5, stage III)
+};
+
+inline const char* to_string(FailureMode m) {
+  switch (m) {
+    case FailureMode::tensile: return "tensile";
+    case FailureMode::shear: return "shear";
+    case FailureMode::residual: return "residual";
+    default: return "none";
+  }
+}
+
+// Section 4.1: K_n = pi E_c D_eq / 4.
+inline double normal_stiffness(double E_c, double equilibrium_distance) {
+  return pi * E_c * equilibrium_distance / 4.0;
+}
+
+// Eq. 4: A_c = pi ((R_A + R_B) / 2)^2.
+inline double contact_area(double ra, double rb) {
+  const double r = 0.5 * (ra + rb);
+  return pi * r * r;
+}
+
+// Section 2.1: two spheres interact while their centre distance is below lambda (R_A + R_B).
+inline double interaction_distance(double interaction_range, double ra, double rb) {
+  return interaction_range * (ra + rb);
+}
+
+// Section 2.1: contacts created after packing get D_eq = lambda (R_A + R_B) (the paper), or
+// R_A + R_B when the input selects `sum_of_radii`.
+inline double new_contact_equilibrium_distance(const ContactParameters& p, double ra, double rb) {
+  return p.new_contact_distance == NewContactDistance::interaction_range
+             ? interaction_distance(p.interaction_range, ra, rb)
+             : ra + rb;
+}
+
+struct ContactProperties {
+  double kn;                   // N/m
+  double ks;                   // N/m
+  double tensile_force_limit;  // T A_c, N
+  double cohesion_force;       // c A_c, N
+  double tan_phi;
+};
+
+inline ContactProperties contact_properties(const ContactParameters& p, double ra, double rb,
+                                            double equilibrium_distance, BondState state) {
+  ContactProperties c;
+  c.kn = normal_stiffness(p.E_c, equilibrium_distance);
+  c.ks = p.ks_kn * c.kn;
+  const double area = contact_area(ra, rb);
+  const bool bonded = state == BondState::bonded;
+  c.tensile_force_limit = bonded ? p.tensile_strength * area : 0.0;
+  c.cohesion_force = bonded ? p.cohesion * area : 0.0;
+  const double phi =
+      state == BondState::residual || state == BondState::separated
+          ? p.residual_friction_ratio * p.friction_angle
+          : p.friction_angle;
+  c.tan_phi = std::tan(phi);
+  return c;
+}
+
+struct PairGeometry {
+  Vec3 normal;            // unit vector from A to B
+  double distance;        // d^{A,B}
+  double arm_a;           // |r_AC|: C divides AB in the ratio R_A : R_B
+  double arm_b;           // |r_BC|
+  Vec3 relative_velocity; // velocity of B's material point at C minus A's
+};
+
+DEM_HOT_INLINE PairGeometry pair_geometry(const Vec3& xa, const Vec3& xb, double ra, double rb,
+                                  const Vec3& va, const Vec3& vb, const Vec3& wa, const Vec3& wb) {
+  PairGeometry g;
+  const Vec3 ab = xb - xa;
+  g.distance = ab.norm();
+  g.normal = ab / g.distance;
+  g.arm_a = g.distance * ra / (ra + rb);
+  g.arm_b = g.distance - g.arm_a;
+  // r_AC = arm_a n, r_BC = -arm_b n; material velocity at C is v + w x r.
+  g.relative_velocity = (vb - g.arm_b * wb.cross(g.normal)) - (va + g.arm_a * wa.cross(g.normal));
+  return g;
+}
+
+// Section 2.2: "the current shear displacement vector always lies on the contact plane, which moves
+// with the spheres". The stored vector is rotated exactly with the contact normal (Rodrigues'
+// rotation taking n_old onto n) and then twisted about n by the mean spin of the two spheres.
+// Exact rotations keep |u_s|, so a rigid-body rotation of a bonded pair changes no force.
+DEM_HOT_INLINE void carry_shear_displacement(Vec3& us, const Vec3& n_old, const Vec3& n, double twist_angle) {
+  const Vec3 k = n_old.cross(n);  // sin(theta) times the rotation axis
+  const double c = n_old.dot(n);  // cos(theta)
+  us = c * us + k.cross(us) + k * (k.dot(us) / (1.0 + c));
+  double s, co;
+  if (std::abs(twist_angle) < 1e-4) {  // Taylor series, exact to round-off at this size
+    const double t2 = twist_angle * twist_angle;
+    s = twist_angle * (1.0 - t2 / 6.0);
+    co = 1.0 - 0.5 * t2;
+  } else {
+    s = std::sin(twist_angle);
+    co = std::cos(twist_angle);
+  }
+  us = co * us + s * n.cross(us);
+  us -= n * n.dot(us);  // remove the round-off normal component
+}
+
+// State of one contact that the law reads and updates.
+struct ContactStateRef {
+  BondState& state;
+  Vec3& shear_displacement;  // u_s: accumulated tangential displacement of B relative to A
+  double& equilibrium_distance;
+  double& cohesion_force;
+  double& tan_phi;
+  double kn, ks, tensile_force_limit;
+};
+
+struct ContactForce {
+  Vec3 force_on_b = Vec3::Zero();
+  Vec3 shear_force_on_a = Vec3::Zero();  // tangential force on A at C (for Eq. 3)
+  double normal_force = 0.0;             // F_n, compression positive (spring part)
+  FailureMode failure = FailureMode::none;
+};
+
+// Eqs. 1, 2, 4, 5 for one contact over one time step. `shear_increment` is the tangential relative
+// displacement of this step (already on the current contact plane); the stored vector must already
+// have been carried onto the plane. `tan_phi_residual` is tan(phi_r). `new_contact_D_eq` is the
+// equilibrium distance a separated pair gets when it touches; `release_distance` is the distance
+// beyond which an unbonded contact is dropped back to `separated`.
+DEM_HOT_INLINE ContactForce apply_contact_law(ContactStateRef c, const PairGeometry& g, const Vec3& shear_increment,
+                                      double tan_phi_residual, double new_contact_D_eq,
+                                      double release_distance, double normal_dashpot, double shear_dashpot) {
+  ContactForce out;
+  if (c.state == BondState::separated) {
+    if (g.distance >= c.equilibrium_distance) return out;
+    c.state = BondState::residual;  // a late contact (Section 2.1): unbonded, residual friction
+    c.shear_displacement.setZero();
+  }
+  c.shear_displacement += shear_increment;
+
+  double fn = c.kn * (c.equilibrium_distance - g.distance);  // Eq. 1
+  Vec3 fs = -c.ks * c.shear_displacement;                    // Eq. 2, force on B
+
+  if (c.state == BondState::bonded) {
+    if (fn < -c.tensile_force_limit) {  // Eq. 4: tensile failure, the force drops to zero
+      c.state = BondState::cohesionless;
+      c.cohesion_force = 0.0;
+      c.shear_displacement.setZero();
+      out.failure = FailureMode::tensile;
+      return out;
+    }
+    const double shear_strength = c.cohesion_force + fn * c.tan_phi;  // Eq. 5 times A_c
+    if (fs.squaredNorm() > shear_strength * shear_strength || shear_strength < 0.0) {
+      c.state = BondState::residual;  // cohesion lost, phi -> phi_r (Section 2.3)
+      c.cohesion_force = 0.0;
+      c.tan_phi = tan_phi_residual;
+      out.failure = FailureMode::shear;
+    }
+  }
+
+  if (c.state != BondState::bonded) {
+    if (fn <= 0.0) {  // broken contacts carry compression only
+      c.shear_displacement.setZero();
+      if (g.distance > release_distance) {
+        c.state = BondState::separated;
+        c.equilibrium_distance = new_contact_D_eq;
+        c.tan_phi = tan_phi_residual;
+      }
+      return out;
+    }
+    const double limit = fn * c.tan_phi;  // Coulomb without cohesion
+    const double fs2 = fs.squaredNorm();
+    if (fs2 > limit * limit) {
+      double slide_limit = limit;
+      if (c.state == BondState::cohesionless) {  // first slip of a tension-broken contact
+        c.state = BondState::residual;
+        c.tan_phi = tan_phi_residual;
+        slide_limit = fn * tan_phi_residual;
+        if (out.failure == FailureMode::none) out.failure = FailureMode::residual;
+      }
+      const double scale = slide_limit / std::sqrt(fs2);
+      c.shear_displacement *= scale;  // sliding at the Coulomb limit
+      fs *= scale;
+    }
+  }
+
+  const Vec3& n = g.normal;
+  const double vn = g.relative_velocity.dot(n);
+  const Vec3 vt = g.relative_velocity - vn * n;
+  const Vec3 shear_on_b = fs - shear_dashpot * vt;
+  out.normal_force = fn;
+  out.force_on_b = (fn - normal_dashpot * vn) * n + shear_on_b;
+  out.shear_force_on_a = -shear_on_b;
+  return out;
+}
+
+}  // namespace dem

@@ -1,0 +1,52 @@
+// Rigid walls: planes (loading platens) and the inside of a cylinder (the packing container, and the
+// servo-controlled lateral wall of a later issue). A sphere touching a wall feels the contact law of a
+// sphere touching its mirror image: D_eq = 2R, so the spring to the mirror is K_n = pi E_c (2R) / 4
+// and, since the sphere approaches its mirror twice as fast as the wall, the sphere-wall stiffness is
+// 2 K_n = pi E_c R. K_s = (K_s/K_n) times that. Walls are frictionless, Coulomb (coefficient mu), or
+// glued (an unbreakable bond at the distance found when gluing, for direct tension).
+#pragma once
+
+#include "dem/particles.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace dem {
+
+enum class WallShape { plane, cylinder };
+
+struct Wall {
+  WallShape shape = WallShape::plane;
+  Vec3 point = Vec3::Zero();          // plane: a point on it; cylinder: a point on its (z) axis
+  Vec3 normal = Vec3::UnitZ();        // plane: unit normal pointing into the specimen
+  double radius = 0.0;                // cylinder radius, spheres inside
+  Vec3 velocity = Vec3::Zero();       // plane translation velocity
+  double radial_velocity = 0.0;       // cylinder: d(radius)/dt
+  double friction = 0.0;              // Coulomb coefficient
+  double E_c = 0.0;                   // particle modulus the wall stiffness follows from
+  double ks_kn = 0.0;
+
+  // Per-particle contact history, indexed by particle.
+  std::vector<Vec3> shear_displacement;
+  std::vector<double> glue_distance;    // > 0: glued at this centre-to-wall distance
+  std::vector<std::int32_t> candidates; // particles within reach, refreshed with the neighbour list
+
+  // Results of the last evaluation.
+  Vec3 force_on_wall = Vec3::Zero();  // N, sum of the sphere forces on the wall
+  int n_contacts = 0;
+
+  // Distance from the wall surface to the sphere centre, positive inside, and the inward normal.
+  double gap(const Vec3& x, Vec3& n_in) const;
+  void resize(std::size_t n_particles);
+  void find_candidates(const Particles& s, double skin);
+  // Glues every sphere whose surface is within `reach` of the wall (direct tension, Section 4.4).
+  void glue(const Particles& s, double reach);
+  // Adds the wall forces to the particles and records force_on_wall.
+  void apply(Particles& s, double dt);
+  void advance(double dt);  // moves the wall by its velocity
+};
+
+Wall make_plane(const Vec3& point, const Vec3& inward_normal, double E_c, double ks_kn, double friction);
+Wall make_cylinder(const Vec3& axis_point, double radius, double E_c, double ks_kn, double friction);
+
+}  // namespace dem

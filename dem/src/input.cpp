@@ -1,0 +1,306 @@
+#include "dem/input.hpp"
+
+#include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <limits>
+#include <functional>
+#include <map>
+#include <sstream>
+
+namespace dem {
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// A mutable copy of the defaults, read by the key table to print default values.
+Parameters& default_parameters() {
+  static Parameters d;
+  return d;
+}
+
+// One input key: how to read it into Parameters and how to print it back, in input units.
+struct Key {
+  KeyDescription d;
+  std::function<void(Parameters&, const YAML::Node&, const std::string& raw)> set;
+  std::function<nlohmann::json(const Parameters&)> get;
+};
+
+[[noreturn]] void bad(const std::string& key, const std::string& value, const std::string& why) {
+  throw InputError("input key '" + key + "' = '" + value + "': " + why);
+}
+
+double as_real(const std::string& key, const YAML::Node& n, const std::string& raw) {
+  if (!n.IsScalar()) bad(key, raw, "expected a number");
+  double v;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    bad(key, raw, "expected a number");
+  }
+  if (!std::isfinite(v)) bad(key, raw, "must be a finite number");
+  return v;
+}
+
+// Real key stored in SI as input value * scale, valid on [lo, hi] (open at lo if lo_open).
+template <class F>
+Key real_key(const std::string& key, double lo, double hi, bool lo_open, double scale, F field,
+             const std::string& help) {
+  Key k;
+  std::string range = (lo_open ? "(" : "[") + fmt(lo) + ", " + (std::isinf(hi) ? "inf)" : fmt(hi) + "]");
+  k.d = {key, "real", range, fmt(field(default_parameters()) / scale), help};
+  k.set = [=](Parameters& p, const YAML::Node& n, const std::string& raw) {
+    const double v = as_real(key, n, raw);
+    if (v < lo || (lo_open && v == lo) || v > hi) bad(key, raw, "out of range, valid " + range);
+    field(p) = v * scale;
+  };
+  k.get = [=](const Parameters& p) { return nlohmann::json(field(const_cast<Parameters&>(p)) / scale); };
+  return k;
+}
+
+template <class F>
+Key int_key(const std::string& key, long lo, long hi, F field, const std::string& help) {
+  Key k;
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  k.d = {key, "integer", range, std::to_string(static_cast<long>(field(default_parameters()))), help};
+  k.set = [=](Parameters& p, const YAML::Node& n, const std::string& raw) {
+    const double v = as_real(key, n, raw);
+    if (v != std::floor(v)) bad(key, raw, "expected an integer");
+    if (v < lo || v > hi) bad(key, raw, "out of range, valid " + range);
+    field(p) = static_cast<std::remove_reference_t<decltype(field(p))>>(v);
+  };
+  k.get = [=](const Parameters& p) { return nlohmann::json(field(const_cast<Parameters&>(p))); };
+  return k;
+}
+
+template <class E, class F>
+Key choice_key(const std::string& key, std::vector<std::pair<std::string, E>> choices, F field,
+               const std::string& help, std::vector<std::string> not_yet = {}) {
+  Key k;
+  std::string range, def;
+  const Parameters defaults;
+  for (const auto& [name, value] : choices) {
+    range += (range.empty() ? "" : " | ") + name;
+    if (value == field(const_cast<Parameters&>(defaults))) def = name;
+  }
+  k.d = {key, "choice", range, def, help};
+  k.set = [=](Parameters& p, const YAML::Node& n, const std::string& raw) {
+    if (!n.IsScalar()) bad(key, raw, "expected one of " + range);
+    const std::string v = n.as<std::string>();
+    for (const std::string& later : not_yet)
+      if (v == later) bad(key, raw, "not available yet in this version (valid now: " + range + ")");
+    for (const auto& [name, value] : choices)
+      if (v == name) {
+        field(p) = value;
+        return;
+      }
+    bad(key, raw, "expected one of " + range);
+  };
+  k.get = [=](const Parameters& p) {
+    for (const auto& [name, value] : choices)
+      if (value == field(const_cast<Parameters&>(p))) return nlohmann::json(name);
+    return nlohmann::json(nullptr);
+  };
+  return k;
+}
+
+const std::vector<Key>& keys() {
+  static const std::vector<Key> all = [] {
+    const double inf = std::numeric_limits<double>::infinity();
+    std::vector<Key> k;
+    // specimen
+    k.push_back(choice_key<PackingKind>("specimen.packing", {{"random", PackingKind::random}, {"fcc", PackingKind::fcc}},
+        [](Parameters& p) -> PackingKind& { return p.specimen.packing; },
+        "random: radius expansion (Sec. 2.1); fcc: face-centred cubic lattice of equal spheres"));
+    k.push_back(int_key("specimen.particles", 2, 10000000, [](Parameters& p) -> int& { return p.specimen.particles; },
+        "number of spheres"));
+    k.push_back(real_key("specimen.diameter_mm", 0, 1e4, true, 1e-3, [](Parameters& p) -> double& { return p.specimen.diameter; },
+        "specimen (cylinder) diameter"));
+    k.push_back(real_key("specimen.height_mm", 0, 1e4, true, 1e-3, [](Parameters& p) -> double& { return p.specimen.height; },
+        "specimen height"));
+    k.push_back(real_key("specimen.porosity", 0.30, 0.70, false, 1.0, [](Parameters& p) -> double& { return p.specimen.porosity; },
+        "packing porosity; a random sphere packing cannot be denser than about 0.30"));
+    k.push_back(int_key("specimen.seed", 0, 2147483647L, [](Parameters& p) -> std::uint64_t& { return p.specimen.seed; },
+        "random seed of the packing"));
+    {
+      Key f;
+      f.d = {"specimen.file", "string", "path to a packing CSV", "", "load this packing instead of generating one"};
+      f.set = [](Parameters& p, const YAML::Node& n, const std::string& raw) {
+        if (!n.IsScalar()) bad("specimen.file", raw, "expected a file path");
+        p.specimen.file = n.as<std::string>();
+      };
+      f.get = [](const Parameters& p) { return nlohmann::json(p.specimen.file); };
+      k.push_back(f);
+    }
+    k.push_back(real_key("specimen.radius_ratio", 1.0, 5.0, false, 1.0, [](Parameters& p) -> double& { return p.specimen.radius_ratio; },
+        "r_max / r_min of the truncated Gaussian radii"));
+    k.push_back(real_key("specimen.density_kg_m3", 0, 1e5, true, 1.0, [](Parameters& p) -> double& { return p.specimen.density; },
+        "sphere density"));
+    k.push_back(real_key("specimen.packing_friction", 0, 1, false, 1.0, [](Parameters& p) -> double& { return p.specimen.packing_friction; },
+        "friction coefficient of the unbonded packing DEM"));
+    k.push_back(real_key("specimen.equilibrium_force_ratio", 0, 1, true, 1.0, [](Parameters& p) -> double& { return p.specimen.equilibrium_force_ratio; },
+        "packing equilibrium: mean unbalanced force / mean contact force below this"));
+    k.push_back(real_key("specimen.max_overlap_ratio", 0, 0.5, true, 1.0, [](Parameters& p) -> double& { return p.specimen.max_overlap_ratio; },
+        "packing equilibrium: largest overlap / smaller radius below this"));
+    k.push_back(real_key("specimen.fcc_radius_mm", 0, 1e3, false, 1e-3, [](Parameters& p) -> double& { return p.specimen.fcc_radius; },
+        "sphere radius of the fcc packing (0: chosen from specimen.particles)"));
+    // contact
+    k.push_back(real_key("contact.E_c_GPa", 0, 1e4, true, 1e9, [](Parameters& p) -> double& { return p.contact.E_c; },
+        "particle Young's modulus, K_n = pi E_c D_eq / 4"));
+    k.push_back(real_key("contact.ks_kn", 0, 10, false, 1.0, [](Parameters& p) -> double& { return p.contact.ks_kn; },
+        "shear to normal stiffness ratio K_s / K_n"));
+    k.push_back(real_key("contact.interaction_range", 1.0, 2.0, false, 1.0, [](Parameters& p) -> double& { return p.contact.interaction_range; },
+        "lambda: pairs closer than lambda (Ra + Rb) are bonded"));
+    k.push_back(real_key("contact.tensile_MPa", 0, 1e5, false, 1e6, [](Parameters& p) -> double& { return p.contact.tensile_strength; },
+        "contact tensile strength T (Eq. 4)"));
+    k.push_back(real_key("contact.cohesion_MPa", 0, 1e5, false, 1e6, [](Parameters& p) -> double& { return p.contact.cohesion; },
+        "contact cohesion c (Eq. 5)"));
+    k.push_back(real_key("contact.friction_deg", 0, 89.9, false, pi / 180.0, [](Parameters& p) -> double& { return p.contact.friction_angle; },
+        "contact friction angle phi (Eq. 5)"));
+    k.push_back(real_key("contact.residual_friction_ratio", 0, 1, false, 1.0, [](Parameters& p) -> double& { return p.contact.residual_friction_ratio; },
+        "phi_r / phi after shear failure"));
+    k.push_back(choice_key<NewContactDistance>("contact.new_contact_distance",
+        {{"interaction_range", NewContactDistance::interaction_range}, {"sum_of_radii", NewContactDistance::sum_of_radii}},
+        [](Parameters& p) -> NewContactDistance& { return p.contact.new_contact_distance; },
+        "D_eq of contacts formed after packing: lambda (Ra + Rb) (paper) or Ra + Rb"));
+    k.push_back(real_key("contact.damping_normal", 0, 1, false, 1.0, [](Parameters& p) -> double& { return p.contact.damping_normal; },
+        "normal contact dashpot, fraction of critical"));
+    k.push_back(real_key("contact.damping_shear", 0, 1, false, 1.0, [](Parameters& p) -> double& { return p.contact.damping_shear; },
+        "shear contact dashpot, fraction of critical"));
+    // integration
+    k.push_back(real_key("integration.local_damping", 0, 1, false, 1.0, [](Parameters& p) -> double& { return p.integration.local_damping; },
+        "Cundall local (non-viscous) damping coefficient, 0 = off"));
+    k.push_back(real_key("integration.timestep_safety", 0, 1, true, 1.0, [](Parameters& p) -> double& { return p.integration.timestep_safety; },
+        "time step as a fraction of the critical estimate"));
+    k.push_back(real_key("integration.density_scaling", 1, 1e8, false, 1.0, [](Parameters& p) -> double& { return p.integration.density_scaling; },
+        "mass multiplier (quasi-static speed-up; reported in every output)"));
+    k.push_back(real_key("integration.overlap_limit", 0, 1, true, 1.0, [](Parameters& p) -> double& { return p.integration.overlap_limit; },
+        "instability if a contact's (D_eq - d) / D_eq exceeds this"));
+    // test
+    k.push_back(choice_key<TestKind>("test.type",
+        {{"uniaxial", TestKind::uniaxial}, {"triaxial", TestKind::triaxial}, {"tension", TestKind::tension},
+         {"hydrostatic", TestKind::hydrostatic}},
+        [](Parameters& p) -> TestKind& { return p.test.type; }, "laboratory test", {"triaxial", "tension", "hydrostatic"}));
+    k.push_back(real_key("test.confining_MPa", 0, 1e4, false, 1e6, [](Parameters& p) -> double& { return p.test.confining_pressure; },
+        "confining pressure (triaxial)"));
+    k.push_back(real_key("test.strain_rate_per_s", 0, 1e4, true, 1.0, [](Parameters& p) -> double& { return p.test.strain_rate; },
+        "axial strain rate of the platen"));
+    k.push_back(real_key("test.max_strain", 0, 0.5, true, 1.0, [](Parameters& p) -> double& { return p.test.max_strain; },
+        "stop at this axial strain"));
+    k.push_back(real_key("test.stop_stress_fraction", 0, 1, false, 1.0, [](Parameters& p) -> double& { return p.test.stop_stress_fraction; },
+        "stop once the stress falls below this fraction of the peak"));
+    // platens
+    k.push_back(choice_key<PlatenKind>("platens.type", {{"rigid", PlatenKind::rigid}, {"fem", PlatenKind::fem}},
+        [](Parameters& p) -> PlatenKind& { return p.platens.type; }, "rigid walls or deformable FEM platens", {"fem"}));
+    k.push_back(real_key("platens.friction", 0, 10, false, 1.0, [](Parameters& p) -> double& { return p.platens.friction; },
+        "Coulomb friction coefficient of the platen-sphere contact"));
+    k.push_back(real_key("platens.E_GPa", 0, 1e4, true, 1e9, [](Parameters& p) -> double& { return p.platens.E; },
+        "FEM platen Young's modulus"));
+    k.push_back(real_key("platens.nu", -1, 0.5, true, 1.0, [](Parameters& p) -> double& { return p.platens.nu; },
+        "FEM platen Poisson's ratio"));
+    // output
+    k.push_back(int_key("output.vtk_frames", 0, 100000, [](Parameters& p) -> int& { return p.output.vtk_frames; },
+        "VTK snapshots over a test (0 = none)"));
+    k.push_back(int_key("output.history_interval_steps", 1, 100000000, [](Parameters& p) -> int& { return p.output.history_interval; },
+        "steps between history.csv rows"));
+    (void)inf;
+    return k;
+  }();
+  return all;
+}
+
+const Key* find_key(const std::string& name) {
+  for (const Key& k : keys())
+    if (k.d.key == name) return &k;
+  return nullptr;
+}
+
+std::string known_keys_in(const std::string& section) {
+  std::string out;
+  for (const Key& k : keys())
+    if (k.d.key.rfind(section + ".", 0) == 0) out += (out.empty() ? "" : ", ") + k.d.key.substr(section.size() + 1);
+  return out;
+}
+
+void apply(Parameters& p, const std::string& name, const YAML::Node& value, const std::string& raw) {
+  const Key* k = find_key(name);
+  if (!k) {
+    const std::string section = name.substr(0, name.find('.'));
+    const std::string known = known_keys_in(section);
+    if (known.empty())
+      throw InputError("unknown input section '" + section +
+                       "' (valid: specimen, contact, integration, test, platens, output)");
+    throw InputError("unknown input key '" + name + "' (valid in " + section + ": " + known + ")");
+  }
+  k->set(p, value, raw);
+}
+
+}  // namespace
+
+Parameters read_parameters(const std::string& path, const std::vector<std::string>& overrides) {
+  Parameters p;
+  if (!path.empty()) {
+    YAML::Node root;
+    try {
+      root = YAML::LoadFile(path);
+    } catch (const YAML::BadFile&) {
+      throw InputError("input file '" + path + "' cannot be opened");
+    } catch (const YAML::Exception& e) {
+      throw InputError("input file '" + path + "' is not valid YAML/JSON: " + e.msg + " (line " +
+                       std::to_string(e.mark.line + 1) + ")");
+    }
+    if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+    if (!root.IsMap()) throw InputError("input file '" + path + "': expected a map of sections");
+    for (const auto& sec : root) {
+      const std::string section = sec.first.as<std::string>();
+      if (!sec.second.IsMap())
+        throw InputError("input section '" + section + "' in '" + path + "': expected a map of keys");
+      for (const auto& kv : sec.second) {
+        const std::string name = section + "." + kv.first.as<std::string>();
+        std::string raw = kv.second.IsScalar() ? kv.second.as<std::string>() : std::string("<not a scalar>");
+        apply(p, name, kv.second, raw);
+      }
+    }
+  }
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || o.find('.') == std::string::npos || o.find('.') > eq)
+      throw InputError("--set '" + o + "': expected section.key=value");
+    const std::string name = o.substr(0, eq), raw = o.substr(eq + 1);
+    YAML::Node v;
+    try {
+      v = YAML::Load(raw);
+    } catch (const YAML::Exception&) {
+      v = YAML::Node(raw);
+    }
+    if (!v.IsScalar()) v = YAML::Node(raw);
+    apply(p, name, v, raw);
+  }
+  if (p.specimen.packing == PackingKind::random && p.specimen.file.empty() && p.specimen.particles < 10)
+    throw InputError("input key 'specimen.particles' = '" + std::to_string(p.specimen.particles) +
+                     "': a random packing needs at least 10 spheres");
+  return p;
+}
+
+std::vector<KeyDescription> describe_keys() {
+  std::vector<KeyDescription> out;
+  for (const Key& k : keys()) out.push_back(k.d);
+  return out;
+}
+
+std::string parameters_as_json(const Parameters& p) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const Key& k : keys()) {
+    const std::string section = k.d.key.substr(0, k.d.key.find('.'));
+    j[section][k.d.key.substr(section.size() + 1)] = k.get(p);
+  }
+  return j.dump();
+}
+
+}  // namespace dem

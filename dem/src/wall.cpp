@@ -1,0 +1,118 @@
+#include "dem/wall.hpp"
+
+#include "dem/parameters.hpp"
+
+#include <cmath>
+
+namespace dem {
+
+double Wall::gap(const Vec3& x, Vec3& n_in) const {
+  if (shape == WallShape::plane) {
+    n_in = normal;
+    return (x - point).dot(normal);
+  }
+  const double dx = x.x() - point.x(), dy = x.y() - point.y();
+  const double rho = std::sqrt(dx * dx + dy * dy);
+  n_in = rho > 0.0 ? Vec3(-dx / rho, -dy / rho, 0.0) : Vec3(-1.0, 0.0, 0.0);
+  return radius - rho;
+}
+
+void Wall::resize(std::size_t n) {
+  shear_displacement.assign(n, Vec3::Zero());
+  glue_distance.assign(n, 0.0);
+  candidates.clear();
+}
+
+void Wall::find_candidates(const Particles& s, double skin) {
+  if (shear_displacement.size() != s.size()) resize(s.size());
+  candidates.clear();
+  Vec3 n;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double h = gap(s.position[i], n);
+    if (h < s.radius[i] + skin || glue_distance[i] > 0.0) candidates.push_back(static_cast<std::int32_t>(i));
+  }
+}
+
+void Wall::glue(const Particles& s, double reach) {
+  if (shear_displacement.size() != s.size()) resize(s.size());
+  Vec3 n;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double h = gap(s.position[i], n);
+    if (h < s.radius[i] + reach) glue_distance[i] = h;
+  }
+  find_candidates(s, 0.0);
+}
+
+void Wall::apply(Particles& s, double dt) {
+  Vec3 total = Vec3::Zero();
+  int touching = 0;
+  for (const std::int32_t i : candidates) {
+    Vec3 n;
+    const double h = gap(s.position[i], n);
+    const double r = s.radius[i];
+    const bool glued = glue_distance[i] > 0.0;
+    Vec3& us = shear_displacement[i];
+    if (!glued && h >= r) {
+      us.setZero();
+      continue;
+    }
+    const double kn = pi * E_c * r;  // mirror-sphere stiffness, see the header
+    const double ks = ks_kn * kn;
+    const double fn = glued ? kn * (glue_distance[i] - h) : kn * (r - h);
+    // Velocity of the sphere's material point at the contact relative to the wall.
+    Vec3 v_wall = velocity;
+    if (shape == WallShape::cylinder) v_wall = -radial_velocity * n;
+    const Vec3 arm = -h * n;  // centre -> contact point
+    const Vec3 v_rel = s.velocity[i] + s.angular_velocity[i].cross(arm) - v_wall;
+    us -= n * n.dot(us);  // keep on the (possibly turning) tangent plane
+    us += (v_rel - n * n.dot(v_rel)) * dt;
+    Vec3 fs = -ks * us;
+    if (!glued) {
+      const double limit = friction * fn;
+      const double fs2 = fs.squaredNorm();
+      if (fs2 > limit * limit) {
+        const double scale = fs2 > 0.0 ? limit / std::sqrt(fs2) : 0.0;
+        us *= scale;
+        fs *= scale;
+      }
+    }
+    const Vec3 f = fn * n + fs;
+    s.force[i] += f;
+    s.torque[i] += arm.cross(fs);
+    total -= f;
+    ++touching;
+  }
+  force_on_wall = total;
+  n_contacts = touching;
+}
+
+void Wall::advance(double dt) {
+  if (shape == WallShape::plane)
+    point += velocity * dt;
+  else
+    radius += radial_velocity * dt;
+}
+
+Wall make_plane(const Vec3& point, const Vec3& inward_normal, double E_c, double ks_kn, double friction) {
+  Wall w;
+  w.shape = WallShape::plane;
+  w.point = point;
+  w.normal = inward_normal.normalized();
+  w.E_c = E_c;
+  w.ks_kn = ks_kn;
+  w.friction = friction;
+  return w;
+}
+
+Wall make_cylinder(const Vec3& axis_point, double radius, double E_c, double ks_kn, double friction) {
+  Wall w;
+  w.shape = WallShape::cylinder;
+  w.point = axis_point;
+  w.radius = radius;
+  w.E_c = E_c;
+  w.ks_kn = ks_kn;
+  w.friction = friction;
+  return w;
+}
+
+}  // namespace dem
