@@ -43,5 +43,6 @@ find_package(GTest REQUIRED)
 enable_testing()
 
 add_subdirectory(dem)
+add_subdirectory(verification)
 add_subdirectory(apps)
 add_subdirectory(tests)

@@ -1,0 +1,41 @@
+include(GoogleTest)
+
+add_executable(unit_tests test_contact_law.cpp test_energy.cpp test_fcc_lattice.cpp test_input.cpp
+                          test_packing.cpp)
+target_link_libraries(unit_tests PRIVATE dem_io verification GTest::gtest_main)
+gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(integration_tests test_uniaxial.cpp)
+target_link_libraries(integration_tests PRIVATE dem_io GTest::gtest_main)
+gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
+
+# The command line: bad input gives a one-line error and a non-zero exit, and leaves no summary.
+set(rockdem_exe $<TARGET_FILE:rockdem>)
+foreach(case
+    "negative_modulus|--set|contact.E_c_GPa=-5|contact.E_c_GPa"
+    "impossible_porosity|--set|specimen.porosity=0.1|specimen.porosity"
+    "unknown_key|--set|contact.bogus=1|unknown input key"
+    "nan_value|--set|contact.tensile_MPa=nan|finite"
+    "missing_packing|--set|specimen.file=/nonexistent.csv|cannot be opened")
+  string(REPLACE "|" ";" parts "${case}")
+  list(GET parts 0 name)
+  list(GET parts 1 flag)
+  list(GET parts 2 value)
+  list(GET parts 3 message)
+  add_test(NAME cli_bad_input_${name}
+           COMMAND ${rockdem_exe} run ${flag} ${value} --out ${CMAKE_CURRENT_BINARY_DIR}/cli_${name})
+  set_tests_properties(cli_bad_input_${name} PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME cli_bad_input_${name}_message
+           COMMAND ${rockdem_exe} run ${flag} ${value} --out ${CMAKE_CURRENT_BINARY_DIR}/cli_${name})
+  set_tests_properties(cli_bad_input_${name}_message PROPERTIES PASS_REGULAR_EXPRESSION "rockdem: .*${message}")
+endforeach()
+add_test(NAME cli_missing_input_file COMMAND ${rockdem_exe} run /nonexistent/input.yaml)
+set_tests_properties(cli_missing_input_file PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli_version COMMAND ${rockdem_exe} --version)
+set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "rockdem [0-9]+\\.[0-9]+")
+
+# A small end-to-end run: summary.json with the documented keys, VTK series and histories.
+add_test(NAME cli_run_small_uniaxial
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=${rockdem_exe} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_run
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run.cmake)
+set_tests_properties(cli_run_small_uniaxial PROPERTIES LABELS integration)

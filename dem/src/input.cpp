@@ -37,12 +37,12 @@ struct Key {
 }
 
 double as_real(const std::string& key, const YAML::Node& n, const std::string& raw) {
-  if (!n.IsScalar()) bad(key, raw, "expected a number");
+  if (!n.IsScalar()) bad(key, raw, "expected a finite number");
   double v;
   try {
     v = n.as<double>();
   } catch (const YAML::Exception&) {
-    bad(key, raw, "expected a number");
+    bad(key, raw, "expected a finite number");
   }
   if (!std::isfinite(v)) bad(key, raw, "must be a finite number");
   return v;

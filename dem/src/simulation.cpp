@@ -146,12 +146,10 @@ void Simulation::compute_contact_forces() {
     const double ra = s.radius[ia], rb = s.radius[ib];
     const PairGeometry g = pair_geometry(s.position[ia], s.position[ib], ra, rb, s.velocity[ia],
                                          s.velocity[ib], s.angular_velocity[ia], s.angular_velocity[ib]);
-    if (c.state[k] != BondState::separated) {
-      const double twist = 0.5 * (s.angular_velocity[ia] + s.angular_velocity[ib]).dot(g.normal) * dt;
-      carry_shear_displacement(c.shear_displacement[k], c.normal[k], g.normal, twist);
-    }
+    if (c.state[k] != BondState::separated)
+      advance_shear_displacement(c.shear_displacement[k], c.normal[k], g.normal, g.arm_a, g.arm_b, s.velocity[ia],
+                                 s.velocity[ib], s.angular_velocity[ia], s.angular_velocity[ib], dt);
     c.normal[k] = g.normal;
-    const Vec3 vt = g.relative_velocity - g.normal * g.normal.dot(g.relative_velocity);
     double cn = 0.0, cs = 0.0;
     if (dashpots) {
       const double m_eff = s.mass[ia] * s.mass[ib] / (s.mass[ia] + s.mass[ib]);
@@ -163,7 +161,7 @@ void Simulation::compute_contact_forces() {
     const ContactForce f = apply_contact_law(
         ContactStateRef{c.state[k], c.shear_displacement[k], c.equilibrium_distance[k], c.cohesion_force[k],
                         c.tan_phi[k], c.kn[k], c.ks[k], c.tensile_force_limit[k]},
-        g, vt * dt, tan_phi_r, d_new, release, cn, cs);
+        g, tan_phi_r, d_new, release, cn, cs);
     if (f.failure == FailureMode::tensile || f.failure == FailureMode::shear) c.tensile_force_limit[k] = 0.0;
     c.force_on_b[k] = f.force_on_b;
     c.moment_direction[k] = g.normal.cross(f.shear_force_on_a);

@@ -140,6 +140,25 @@ DEM_HOT_INLINE void carry_shear_displacement(Vec3& us, const Vec3& n_old, const 
   us -= n * n.dot(us);  // remove the round-off normal component
 }
 
+// Section 2.2, Eq. 2's "updated shear displacement ... computed in an incremental fashion": adds this
+// step's tangential relative displacement at the contact point to u_s and keeps u_s on the moving
+// contact plane. The velocities are those of the half step that moved the spheres from the last
+// configuration (normal n_old) to this one (normal n), so the increment is taken on the mid-step
+// plane n_mid and the carrying is split around it: n_old -> n_mid, add, n_mid -> n. This keeps the
+// update second-order accurate; a rigid-body rotation of a bonded pair leaves |u_s| and its
+// orientation relative to the pair unchanged.
+DEM_HOT_INLINE void advance_shear_displacement(Vec3& us, const Vec3& n_old, const Vec3& n, double arm_a,
+                                               double arm_b, const Vec3& va, const Vec3& vb, const Vec3& wa,
+                                               const Vec3& wb, double dt) {
+  const Vec3 n_mid = (n_old + n).normalized();
+  const Vec3 v_rel = (vb - arm_b * wb.cross(n_mid)) - (va + arm_a * wa.cross(n_mid));
+  const Vec3 du = (v_rel - n_mid * n_mid.dot(v_rel)) * dt;
+  const double half_twist = 0.25 * (wa + wb).dot(n_mid) * dt;
+  carry_shear_displacement(us, n_old, n_mid, half_twist);
+  us += du;
+  carry_shear_displacement(us, n_mid, n, half_twist);
+}
+
 // State of one contact that the law reads and updates.
 struct ContactStateRef {
   BondState& state;
@@ -157,21 +176,18 @@ struct ContactForce {
   FailureMode failure = FailureMode::none;
 };
 
-// Eqs. 1, 2, 4, 5 for one contact over one time step. `shear_increment` is the tangential relative
-// displacement of this step (already on the current contact plane); the stored vector must already
-// have been carried onto the plane. `tan_phi_residual` is tan(phi_r). `new_contact_D_eq` is the
+// Eqs. 1, 2, 4, 5 for one contact over one time step; u_s must already hold this step's increment
+// (advance_shear_displacement). `tan_phi_residual` is tan(phi_r). `new_contact_D_eq` is the
 // equilibrium distance a separated pair gets when it touches; `release_distance` is the distance
 // beyond which an unbonded contact is dropped back to `separated`.
-DEM_HOT_INLINE ContactForce apply_contact_law(ContactStateRef c, const PairGeometry& g, const Vec3& shear_increment,
-                                      double tan_phi_residual, double new_contact_D_eq,
+DEM_HOT_INLINE ContactForce apply_contact_law(ContactStateRef c, const PairGeometry& g, double tan_phi_residual, double new_contact_D_eq,
                                       double release_distance, double normal_dashpot, double shear_dashpot) {
   ContactForce out;
   if (c.state == BondState::separated) {
     if (g.distance >= c.equilibrium_distance) return out;
     c.state = BondState::residual;  // a late contact (Section 2.1): unbonded, residual friction
-    c.shear_displacement.setZero();
+    c.shear_displacement.setZero();   // "when a contact is formed, the shear displacement ... is zero"
   }
-  c.shear_displacement += shear_increment;
 
   double fn = c.kn * (c.equilibrium_distance - g.distance);  // Eq. 1
   Vec3 fs = -c.ks * c.shear_displacement;                    // Eq. 2, force on B

@@ -1,0 +1,126 @@
+// FCC lattice under small homogeneous strain against the closed-form cubic moduli
+// (verification/fcc_elasticity.hpp). The outer layers are driven affinely, the interior is free and
+// relaxed with local damping to static equilibrium; the Love-Weber stress of the interior spheres
+// must match C : epsilon to a relative 1e-6.
+#include "dem/contact_list.hpp"
+#include "dem/packing.hpp"
+#include "dem/simulation.hpp"
+#include "verification/fcc_elasticity.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+using namespace dem;
+
+namespace {
+
+struct LatticeResult {
+  Eigen::Matrix3d stress;     // Pa, tension positive, mean over interior spheres
+  double max_interior_force;  // N
+  double max_bond_force;      // N
+};
+
+LatticeResult strain_lattice(double ks_kn, const Eigen::Matrix3d& strain) {
+  const double r = 0.5e-3;
+  const int n = 6;
+  Particles s = fcc_block(r, n, n, n);
+  s.set_masses(2650, 1);
+  const double a = 2.0 * std::sqrt(2.0) * r;
+  const Vec3 centre = Vec3::Constant(0.5 * (n - 0.5) * a);
+  const double half = 0.5 * (n - 0.5) * a;
+  std::vector<int> interior;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Vec3 d = (s.position[i] - centre).cwiseAbs();
+    const bool inside = d.maxCoeff() < half - 1.01 * a;  // more than one cell from every face
+    s.prescribed[i] = inside ? 0 : 1;
+    if (d.maxCoeff() < half - 1.6 * a) interior.push_back(static_cast<int>(i));
+  }
+  Parameters p;
+  p.contact.ks_kn = ks_kn;
+  p.integration.local_damping = 0.7;
+  ContactList c = bond_within_interaction_range(p.contact, s);
+  Simulation sim(std::move(s), std::move(c), p);
+  // Ramp the boundary along the affine path, then hold and relax.
+  const int ramp = 2000;
+  const double dt = sim.time_step();
+  Particles& q = sim.particles();
+  for (int k = 0; k < ramp; ++k) {
+    for (std::size_t i = 0; i < q.size(); ++i)
+      if (q.prescribed[i]) q.velocity[i] = strain * (q.reference_position[i] - centre) / (ramp * dt);
+    sim.step();
+  }
+  for (std::size_t i = 0; i < q.size(); ++i)
+    if (q.prescribed[i]) q.velocity[i].setZero();
+  sim.run(30000);
+
+  LatticeResult out;
+  out.stress.setZero();
+  out.max_interior_force = 0.0;
+  const ContactList& cl = sim.contacts();
+  out.max_bond_force = 0.0;
+  for (std::size_t k = 0; k < cl.size(); ++k) out.max_bond_force = std::max(out.max_bond_force, cl.force_on_b[k].norm());
+  const double volume = a * a * a / 4.0 * (1.0 + strain.trace());  // per sphere, deformed
+  std::vector<char> is_interior(q.size(), 0);
+  for (int i : interior) is_interior[i] = 1;
+  for (std::size_t k = 0; k < cl.size(); ++k) {
+    if (cl.state[k] != BondState::bonded) continue;
+    const int ia = cl.a[k], ib = cl.b[k];
+    const Vec3 l = q.position[ib] - q.position[ia];
+    const Eigen::Matrix3d w = -0.5 * l * cl.force_on_b[k].transpose();  // half to each sphere
+    if (is_interior[ia]) out.stress += w;
+    if (is_interior[ib]) out.stress += w;
+  }
+  out.stress /= volume * interior.size();
+  for (int i : interior) out.max_interior_force = std::max(out.max_interior_force, q.force[i].norm());
+  return out;
+}
+
+}  // namespace
+
+class FccLattice : public ::testing::TestWithParam<double> {};
+
+TEST_P(FccLattice, UniaxialStrainGivesC11AndC12) {
+  const double alpha = GetParam();
+  const double eps = -1e-7;  // compression, small enough that geometric nonlinearity is < 1e-7
+  Eigen::Matrix3d e = Eigen::Matrix3d::Zero();
+  e(2, 2) = eps;
+  const LatticeResult r = strain_lattice(alpha, e);
+  Parameters p;
+  const double radius = 0.5e-3;
+  const double kn = pi * p.contact.E_c * 2.0 * radius / 4.0;
+  const verification::CubicModuli m = verification::fcc_moduli(kn, alpha * kn, radius);
+  EXPECT_LT(r.max_interior_force, 1e-8 * r.max_bond_force) << "interior not in equilibrium";
+  EXPECT_NEAR(r.stress(2, 2) / (m.C11 * eps), 1.0, 1e-6);
+  EXPECT_NEAR(r.stress(0, 0) / (m.C12 * eps), 1.0, 1e-6);
+  EXPECT_NEAR(r.stress(1, 1) / (m.C12 * eps), 1.0, 1e-6);
+  EXPECT_LT(std::abs(r.stress(0, 1)) + std::abs(r.stress(0, 2)) + std::abs(r.stress(1, 2)), 1e-6 * std::abs(m.C11 * eps));
+}
+
+TEST_P(FccLattice, ShearStrainGivesC44) {
+  const double alpha = GetParam();
+  const double gamma = 1e-7;
+  Eigen::Matrix3d e = Eigen::Matrix3d::Zero();
+  e(0, 2) = e(2, 0) = 0.5 * gamma;
+  const LatticeResult r = strain_lattice(alpha, e);
+  Parameters p;
+  const double radius = 0.5e-3;
+  const double kn = pi * p.contact.E_c * 2.0 * radius / 4.0;
+  const verification::CubicModuli m = verification::fcc_moduli(kn, alpha * kn, radius);
+  EXPECT_NEAR(r.stress(0, 2) / (m.C44 * gamma), 1.0, 1e-6);
+  EXPECT_NEAR(r.stress(2, 0) / (m.C44 * gamma), 1.0, 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(StiffnessRatios, FccLattice, ::testing::Values(0.0, 0.085, 0.3, 1.0));
+
+TEST(FccClosedForm, ModuliMatchHandComputedValues) {
+  // k_n = 1e8 N/m, k_s = 0.25e8, R = 1e-3 m, by hand:
+  // C11 = 1.25e8 / (1.41421356e-3) = 8.8388348e10; C12 = 0.75e8 / 2.82842712e-3 = 2.6516504e10
+  const verification::CubicModuli m = verification::fcc_moduli(1e8, 0.25e8, 1e-3);
+  EXPECT_NEAR(m.C11, 8.8388348e10, 1e3);
+  EXPECT_NEAR(m.C12, 2.6516504e10, 1e3);
+  EXPECT_NEAR(m.C44, 4.4194174e10, 1e3);
+  // nu = C12 / (C11 + C12) and E = (C11 - C12)(C11 + 2 C12) / (C11 + C12) along a cube axis.
+  EXPECT_NEAR(m.nu_cube_axis, m.C12 / (m.C11 + m.C12), 1e-12);
+  EXPECT_NEAR(m.E_cube_axis, (m.C11 - m.C12) * (m.C11 + 2 * m.C12) / (m.C11 + m.C12), 1e-3 * m.C11 * 1e-9);
+}

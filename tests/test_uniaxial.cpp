@@ -1,0 +1,92 @@
+// Integration tests of the first laboratory test: unconfined compression between rigid
+// frictionless platens on a small random specimen.
+#include "dem/packing.hpp"
+#include "dem/uniaxial_test.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+using namespace dem;
+
+namespace {
+
+Parameters small_specimen() {
+  Parameters p;
+  p.specimen.particles = 300;
+  p.specimen.diameter = 8e-3;
+  p.specimen.height = 16e-3;
+  p.output.history_interval = 20;
+  return p;
+}
+
+const Particles& packing() {
+  static const Particles s = random_packing(small_specimen());
+  return s;
+}
+
+}  // namespace
+
+TEST(Uniaxial, RunsToPostPeakAndCrackLogMatchesBondStates) {
+  const Parameters p = small_specimen();
+  auto sim = make_bonded_simulation(packing(), p);
+  const TestResult r = run_uniaxial_compression(*sim, p);
+  EXPECT_EQ(r.stop_reason, "post_peak");
+  EXPECT_GT(r.macro.peak_stress, 10e6);
+  EXPECT_GT(r.macro.E_tangent, 20e9);
+  EXPECT_LT(r.macro.E_tangent, 200e9);
+  EXPECT_GT(r.macro.nu, 0.0);
+  EXPECT_LT(r.macro.nu, 0.5);
+  // Every bond that was lost is in the failure log, once.
+  const std::int64_t broken = sim->n_failures(FailureMode::tensile) + sim->n_failures(FailureMode::shear);
+  EXPECT_EQ(static_cast<std::int64_t>(r.n_bonds_initial - r.n_bonds_final), broken);
+  EXPECT_EQ(static_cast<std::int64_t>(sim->failures().size()),
+            broken + sim->n_failures(FailureMode::residual));
+  // Before any failure, the two platens carry the same force (quasi-static loading).
+  for (const HistoryRow& row : r.history) {
+    if (row.n_tensile + row.n_shear > 0) break;
+    const double mean = 0.5 * (row.stress_top + row.stress_bottom);
+    if (mean > 0.2 * r.macro.peak_stress) EXPECT_NEAR(row.stress_top / row.stress_bottom, 1.0, 0.05);
+  }
+}
+
+TEST(Uniaxial, HalvingTheStrainRateChangesModulusAndStrengthLittle) {
+  Parameters p = small_specimen();
+  auto a = make_bonded_simulation(packing(), p);
+  const TestResult ra = run_uniaxial_compression(*a, p);
+  p.test.strain_rate *= 0.5;
+  auto b = make_bonded_simulation(packing(), p);
+  const TestResult rb = run_uniaxial_compression(*b, p);
+  EXPECT_NEAR(rb.macro.E_tangent / ra.macro.E_tangent, 1.0, 0.03);
+  EXPECT_NEAR(rb.macro.peak_stress / ra.macro.peak_stress, 1.0, 0.05);
+}
+
+TEST(Determinism, OneAndTwoThreadsGiveIdenticalForces) {
+  const Parameters p = small_specimen();
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    auto sim = make_bonded_simulation(packing(), p);
+    Parameters q = p;
+    q.test.max_strain = 0.004;  // well into cracking
+    run_uniaxial_compression(*sim, q);
+    return std::make_pair(sim->particles().force, sim->failures().size());
+  };
+  const auto one = run(1);
+  const auto two = run(2);
+  omp_set_num_threads(omp_get_num_procs());
+  ASSERT_EQ(one.first.size(), two.first.size());
+  EXPECT_EQ(one.second, two.second);
+  for (std::size_t i = 0; i < one.first.size(); ++i) EXPECT_EQ(one.first[i], two.first[i]) << "particle " << i;
+}
+
+TEST(Instability, TooLargeATimeStepStopsWithAMessage) {
+  const Parameters p = small_specimen();
+  auto sim = make_bonded_simulation(packing(), p);
+  sim->set_time_step(20.0 * sim->critical_time_step());
+  sim->particles().velocity[0] = Vec3(1.0, 0, 0);
+  try {
+    sim->run(2000);
+    FAIL() << "no instability detected";
+  } catch (const InstabilityError& e) {
+    EXPECT_NE(std::string(e.what()).find("timestep_safety"), std::string::npos);
+  }
+}
