@@ -1,7 +1,7 @@
 # Runs `rockdem run` on a small specimen and checks the files and keys it must leave.
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${ROCKDEM} run --set specimen.particles=300 --set specimen.diameter_mm=8
-                        --set specimen.height_mm=16 --set output.vtk_frames=4 --threads 2 --out ${OUT}
+                        --set specimen.height_mm=16 --set specimen.porosity=0.44 --set specimen.max_overlap_ratio=0.08 --set output.vtk_frames=4 --threads 2 --out ${OUT}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "rockdem run failed (${rc}): ${err}")

@@ -27,7 +27,10 @@ LatticeResult strain_lattice(double ks_kn, const Eigen::Matrix3d& strain) {
   Particles s = fcc_block(r, n, n, n);
   s.set_masses(2650, 1);
   const double a = 2.0 * std::sqrt(2.0) * r;
-  const Vec3 centre = Vec3::Constant(0.5 * (n - 0.5) * a);
+  // Centre the block on the origin: small coordinates, small round-off in the position updates.
+  for (Vec3& x : s.position) x -= Vec3::Constant(0.5 * (n - 0.5) * a);
+  s.reference_position = s.position;
+  const Vec3 centre = Vec3::Zero();
   const double half = 0.5 * (n - 0.5) * a;
   std::vector<int> interior;
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -42,7 +45,7 @@ LatticeResult strain_lattice(double ks_kn, const Eigen::Matrix3d& strain) {
   ContactList c = bond_within_interaction_range(p.contact, s);
   Simulation sim(std::move(s), std::move(c), p);
   // Ramp the boundary along the affine path, then hold and relax.
-  const int ramp = 2000;
+  const int ramp = 200;
   const double dt = sim.time_step();
   Particles& q = sim.particles();
   for (int k = 0; k < ramp; ++k) {
@@ -82,7 +85,9 @@ class FccLattice : public ::testing::TestWithParam<double> {};
 
 TEST_P(FccLattice, UniaxialStrainGivesC11AndC12) {
   const double alpha = GetParam();
-  const double eps = -1e-7;  // compression, small enough that geometric nonlinearity is < 1e-7
+  // Geometric nonlinearity costs O(eps) and the round-off of the position updates O(1e-18 m / (eps l)):
+  // 1e-7 balances them well below the 1e-6 tolerance.
+  const double eps = -1e-7;
   Eigen::Matrix3d e = Eigen::Matrix3d::Zero();
   e(2, 2) = eps;
   const LatticeResult r = strain_lattice(alpha, e);

@@ -15,6 +15,9 @@ Parameters small_specimen() {
   p.specimen.particles = 300;
   p.specimen.diameter = 8e-3;
   p.specimen.height = 16e-3;
+  // The walls of a smaller cylinder loosen the packing: at 0.44 it is just jammed (max overlap ~6%).
+  p.specimen.porosity = 0.44;
+  p.specimen.max_overlap_ratio = 0.08;
   p.output.history_interval = 20;
   return p;
 }
