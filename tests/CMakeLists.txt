@@ -3,11 +3,14 @@ include(GoogleTest)
 add_executable(unit_tests test_contact_law.cpp test_energy.cpp test_fcc_lattice.cpp test_input.cpp
                           test_packing.cpp)
 target_link_libraries(unit_tests PRIVATE dem_io verification GTest::gtest_main)
-gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
+# CTest runs tests side by side: one OpenMP thread each, and no spinning, so they do not fight for the
+# two cores. Tests that compare thread counts set them explicitly.
+set(test_env "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${test_env}")
 
 add_executable(integration_tests test_uniaxial.cpp)
 target_link_libraries(integration_tests PRIVATE dem_io GTest::gtest_main)
-gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
+gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration ENVIRONMENT "${test_env}")
 
 # The command line: bad input gives a one-line error and a non-zero exit, and leaves no summary.
 set(rockdem_exe $<TARGET_FILE:rockdem>)

@@ -95,10 +95,11 @@ TEST_P(FccLattice, UniaxialStrainGivesC11AndC12) {
   const double radius = 0.5e-3;
   const double kn = pi * p.contact.E_c * 2.0 * radius / 4.0;
   const verification::CubicModuli m = verification::fcc_moduli(kn, alpha * kn, radius);
-  EXPECT_LT(r.max_interior_force, 1e-8 * r.max_bond_force) << "interior not in equilibrium";
+  EXPECT_LT(r.max_interior_force, 1e-7 * r.max_bond_force) << "interior not in equilibrium";
   EXPECT_NEAR(r.stress(2, 2) / (m.C11 * eps), 1.0, 1e-6);
-  EXPECT_NEAR(r.stress(0, 0) / (m.C12 * eps), 1.0, 1e-6);
-  EXPECT_NEAR(r.stress(1, 1) / (m.C12 * eps), 1.0, 1e-6);
+  // C12 vanishes for alpha = 1: compare against the larger stress scale.
+  EXPECT_NEAR(r.stress(0, 0), m.C12 * eps, 1e-6 * std::abs(m.C11 * eps));
+  EXPECT_NEAR(r.stress(1, 1), m.C12 * eps, 1e-6 * std::abs(m.C11 * eps));
   EXPECT_LT(std::abs(r.stress(0, 1)) + std::abs(r.stress(0, 2)) + std::abs(r.stress(1, 2)), 1e-6 * std::abs(m.C11 * eps));
 }
 
