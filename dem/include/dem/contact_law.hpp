@@ -144,19 +144,18 @@ DEM_HOT_INLINE void carry_shear_displacement(Vec3& us, const Vec3& n_old, const 
 // step's tangential relative displacement at the contact point to u_s and keeps u_s on the moving
 // contact plane. The velocities are those of the half step that moved the spheres from the last
 // configuration (normal n_old) to this one (normal n), so the increment is taken on the mid-step
-// plane n_mid and the carrying is split around it: n_old -> n_mid, add, n_mid -> n. This keeps the
-// update second-order accurate; a rigid-body rotation of a bonded pair leaves |u_s| and its
-// orientation relative to the pair unchanged.
+// plane n_mid (taking it on the plane of n would add a spurious tangential drift of order
+// omega^2 l dt per step under rigid rotation); the stored vector is carried n_old -> n and the
+// increment projected onto the new plane (an O(dt^2) difference from rotating it). A rigid-body
+// rotation of a bonded pair leaves |u_s| and its orientation relative to the pair unchanged.
 DEM_HOT_INLINE void advance_shear_displacement(Vec3& us, const Vec3& n_old, const Vec3& n, double arm_a,
                                                double arm_b, const Vec3& va, const Vec3& vb, const Vec3& wa,
                                                const Vec3& wb, double dt) {
   const Vec3 n_mid = (n_old + n).normalized();
   const Vec3 v_rel = (vb - arm_b * wb.cross(n_mid)) - (va + arm_a * wa.cross(n_mid));
   const Vec3 du = (v_rel - n_mid * n_mid.dot(v_rel)) * dt;
-  const double half_twist = 0.25 * (wa + wb).dot(n_mid) * dt;
-  carry_shear_displacement(us, n_old, n_mid, half_twist);
-  us += du;
-  carry_shear_displacement(us, n_mid, n, half_twist);
+  carry_shear_displacement(us, n_old, n, 0.5 * (wa + wb).dot(n_mid) * dt);
+  us += du - n * n.dot(du);
 }
 
 // State of one contact that the law reads and updates.
