@@ -79,7 +79,11 @@ TestResult run_uniaxial_compression(Simulation& sim, const Parameters& p, TestOb
       peak = stress;
       strain_at_peak = strain;
     }
-    if (stop.empty() && peak > 0.0 && strain > strain_at_peak && stress < p.test.stop_stress_fraction * peak)
+    // A stress drop counts as post-peak only once the specimen is damaged: the stress wave of the
+    // first steps can dip below an early, tiny maximum.
+    const bool damaged = row.n_tensile + row.n_shear >= ci_threshold;
+    if (stop.empty() && damaged && peak > 0.0 && strain > strain_at_peak &&
+        stress < p.test.stop_stress_fraction * peak)
       stop = "post_peak";
     if (observer) {
       observer->on_sample(sim, row, std::min(1.0, strain / p.test.max_strain));
