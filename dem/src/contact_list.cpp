@@ -6,14 +6,15 @@ namespace dem {
 
 void ContactList::clear() {
   a.clear(); b.clear(); equilibrium_distance.clear(); kn.clear(); ks.clear();
-  tensile_force_limit.clear(); cohesion_force.clear(); tan_phi.clear(); state.clear();
+  tensile_force_limit.clear(); cohesion_force.clear(); tan_phi.clear(); point_fraction.clear(); state.clear();
   shear_displacement.clear(); normal.clear(); force_on_b.clear(); moment_direction.clear();
   arm_a.clear(); arm_b.clear(); normal_force.clear(); failure.clear();
 }
 
 void ContactList::reserve(std::size_t n) {
   a.reserve(n); b.reserve(n); equilibrium_distance.reserve(n); kn.reserve(n); ks.reserve(n);
-  tensile_force_limit.reserve(n); cohesion_force.reserve(n); tan_phi.reserve(n); state.reserve(n);
+  tensile_force_limit.reserve(n); cohesion_force.reserve(n); tan_phi.reserve(n); point_fraction.reserve(n);
+  state.reserve(n);
   shear_displacement.reserve(n); normal.reserve(n); force_on_b.reserve(n); moment_direction.reserve(n);
   arm_a.reserve(n); arm_b.reserve(n); normal_force.reserve(n); failure.reserve(n);
 }
@@ -29,6 +30,7 @@ void ContactList::add(const ContactParameters& p, const Particles& s, std::int32
   tensile_force_limit.push_back(c.tensile_force_limit);
   cohesion_force.push_back(c.cohesion_force);
   tan_phi.push_back(c.tan_phi);
+  point_fraction.push_back(contact_point_fraction(s.radius[i], s.radius[j]));
   state.push_back(st);
   shear_displacement.push_back(Vec3::Zero());
   normal.push_back((s.position[j] - s.position[i]).normalized());
@@ -49,6 +51,7 @@ void ContactList::add_copy(const ContactList& o, std::size_t k) {
   tensile_force_limit.push_back(o.tensile_force_limit[k]);
   cohesion_force.push_back(o.cohesion_force[k]);
   tan_phi.push_back(o.tan_phi[k]);
+  point_fraction.push_back(o.point_fraction[k]);
   state.push_back(o.state[k]);
   shear_displacement.push_back(o.shear_displacement[k]);
   normal.push_back(o.normal[k]);

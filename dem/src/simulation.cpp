@@ -128,10 +128,10 @@ void Simulation::compute_contact_forces() {
   const double beta_n = cp.damping_normal, beta_s = cp.damping_shear;
   const bool dashpots = beta_n > 0.0 || beta_s > 0.0;
   const std::int64_t nc = static_cast<std::int64_t>(c.size());
-  double max_strain = 0.0;
-  bool failed = false;
+  const double overlap_limit = parameters_.integration.overlap_limit;
+  bool failed = false, overlapped = false;
 
-#pragma omp parallel for schedule(static) reduction(max : max_strain) reduction(|| : failed)
+#pragma omp parallel for schedule(static) reduction(|| : failed, overlapped)
   for (std::int64_t k = 0; k < nc; ++k) {
     const int ia = c.a[k], ib = c.b[k];
     const Vec3 ab = s.position[ib] - s.position[ia];
@@ -143,25 +143,30 @@ void Simulation::compute_contact_forces() {
       c.failure[k] = FailureMode::none;
       continue;
     }
-    const double ra = s.radius[ia], rb = s.radius[ib];
-    const PairGeometry g = pair_geometry(s.position[ia], s.position[ib], ra, rb, s.velocity[ia],
-                                         s.velocity[ib], s.angular_velocity[ia], s.angular_velocity[ib]);
+    const PairGeometry g = pair_geometry(s.position[ia], s.position[ib], c.point_fraction[k]);
+    const Vec3 &va = s.velocity[ia], &vb = s.velocity[ib];
+    const Vec3 &wa = s.angular_velocity[ia], &wb = s.angular_velocity[ib];
     if (c.state[k] != BondState::separated)
-      advance_shear_displacement(c.shear_displacement[k], c.normal[k], g.normal, g.arm_a, g.arm_b, s.velocity[ia],
-                                 s.velocity[ib], s.angular_velocity[ia], s.angular_velocity[ib], dt);
+      advance_shear_displacement(c.shear_displacement[k], c.normal[k], g.normal, g.arm_a, g.arm_b, va, vb, wa, wb, dt);
     c.normal[k] = g.normal;
     double cn = 0.0, cs = 0.0;
+    Vec3 v_rel = Vec3::Zero();
     if (dashpots) {
       const double m_eff = s.mass[ia] * s.mass[ib] / (s.mass[ia] + s.mass[ib]);
       cn = 2.0 * beta_n * std::sqrt(m_eff * c.kn[k]);
       cs = 2.0 * beta_s * std::sqrt(m_eff * c.ks[k]);
+      v_rel = contact_relative_velocity(g.normal, g.arm_a, g.arm_b, va, vb, wa, wb);
     }
-    const double d_new = new_contact_equilibrium_distance(cp, ra, rb);
-    const double release = std::max(c.equilibrium_distance[k], d_new);
+    // Only unbonded contacts can be released; bonds need neither distance.
+    double d_new = 0.0, release = 0.0;
+    if (c.state[k] != BondState::bonded) {
+      d_new = new_contact_equilibrium_distance(cp, s.radius[ia], s.radius[ib]);
+      release = std::max(c.equilibrium_distance[k], d_new);
+    }
     const ContactForce f = apply_contact_law(
         ContactStateRef{c.state[k], c.shear_displacement[k], c.equilibrium_distance[k], c.cohesion_force[k],
                         c.tan_phi[k], c.kn[k], c.ks[k], c.tensile_force_limit[k]},
-        g, tan_phi_r, d_new, release, cn, cs);
+        g, tan_phi_r, d_new, release, cn, cs, v_rel);
     if (f.failure == FailureMode::tensile || f.failure == FailureMode::shear) c.tensile_force_limit[k] = 0.0;
     c.force_on_b[k] = f.force_on_b;
     c.moment_direction[k] = g.normal.cross(f.shear_force_on_a);
@@ -170,9 +175,10 @@ void Simulation::compute_contact_forces() {
     c.normal_force[k] = f.normal_force;
     c.failure[k] = f.failure;
     failed = failed || f.failure != FailureMode::none;
-    if (f.normal_force > 0.0) max_strain = std::max(max_strain, f.normal_force / (c.kn[k] * c.equilibrium_distance[k]));
+    // (D_eq - d) / D_eq > limit, without a division in the loop
+    overlapped = overlapped || f.normal_force > overlap_limit * c.kn[k] * c.equilibrium_distance[k];
   }
-  max_contact_strain_ = max_strain;
+  overlap_exceeded_ = overlapped;
   any_failure_ = failed;
 }
 
@@ -270,9 +276,9 @@ void Simulation::check_stability() const {
        << " m in one step, more than 5% of the smallest radius (runaway kinetic energy)";
     fail(os.str());
   }
-  if (max_contact_strain_ > parameters_.integration.overlap_limit) {
+  if (overlap_exceeded_) {
     std::ostringstream os;
-    os << "a contact overlap reached " << max_contact_strain_ << " of its equilibrium distance (limit "
+    os << "a contact overlap reached " << max_contact_strain() << " of its equilibrium distance (limit "
        << parameters_.integration.overlap_limit << ", integration.overlap_limit)";
     fail(os.str());
   }
@@ -346,6 +352,14 @@ double Simulation::unbalanced_force_ratio() const {
   }
   if (ncf == 0 || nf == 0) return sum_f > 0.0 ? 1.0 : 0.0;
   return (sum_f / nf) / (sum_c / ncf);
+}
+
+double Simulation::max_contact_strain() const {
+  double worst = 0.0;
+  for (std::size_t k = 0; k < contacts_.size(); ++k)
+    if (contacts_.normal_force[k] > 0.0)
+      worst = std::max(worst, contacts_.normal_force[k] / (contacts_.kn[k] * contacts_.equilibrium_distance[k]));
+  return worst;
 }
 
 double Simulation::mean_coordination() const {

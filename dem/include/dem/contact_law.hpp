@@ -103,20 +103,26 @@ struct PairGeometry {
   double distance;        // d^{A,B}
   double arm_a;           // |r_AC|: C divides AB in the ratio R_A : R_B
   double arm_b;           // |r_BC|
-  Vec3 relative_velocity; // velocity of B's material point at C minus A's
 };
 
-DEM_HOT_INLINE PairGeometry pair_geometry(const Vec3& xa, const Vec3& xb, double ra, double rb,
-                                  const Vec3& va, const Vec3& vb, const Vec3& wa, const Vec3& wb) {
+// R_A / (R_A + R_B): where the contact point C sits on AB, set once per contact.
+inline double contact_point_fraction(double ra, double rb) { return ra / (ra + rb); }
+
+DEM_HOT_INLINE PairGeometry pair_geometry(const Vec3& xa, const Vec3& xb, double point_fraction) {
   PairGeometry g;
   const Vec3 ab = xb - xa;
-  g.distance = ab.norm();
-  g.normal = ab / g.distance;
-  g.arm_a = g.distance * ra / (ra + rb);
+  g.distance = std::sqrt(ab.squaredNorm());
+  g.normal = ab * (1.0 / g.distance);
+  g.arm_a = g.distance * point_fraction;
   g.arm_b = g.distance - g.arm_a;
-  // r_AC = arm_a n, r_BC = -arm_b n; material velocity at C is v + w x r.
-  g.relative_velocity = (vb - g.arm_b * wb.cross(g.normal)) - (va + g.arm_a * wa.cross(g.normal));
   return g;
+}
+
+// Velocity of B's material point at C minus A's, for contact normal n (r_AC = arm_a n,
+// r_BC = -arm_b n; the material velocity at C is v + w x r).
+DEM_HOT_INLINE Vec3 contact_relative_velocity(const Vec3& n, double arm_a, double arm_b, const Vec3& va,
+                                              const Vec3& vb, const Vec3& wa, const Vec3& wb) {
+  return (vb - arm_b * wb.cross(n)) - (va + arm_a * wa.cross(n));
 }
 
 // Section 2.2: "the current shear displacement vector always lies on the contact plane, which moves
@@ -126,7 +132,11 @@ DEM_HOT_INLINE PairGeometry pair_geometry(const Vec3& xa, const Vec3& xb, double
 DEM_HOT_INLINE void carry_shear_displacement(Vec3& us, const Vec3& n_old, const Vec3& n, double twist_angle) {
   const Vec3 k = n_old.cross(n);  // sin(theta) times the rotation axis
   const double c = n_old.dot(n);  // cos(theta)
-  us = c * us + k.cross(us) + k * (k.dot(us) / (1.0 + c));
+  // k (k.u) / (1 + c) is already second order in theta; within a time step theta is tiny and
+  // 1 / (1 + c) = (1 + theta^2 / 4 + ...) / 2 to round-off.
+  const double s2 = k.squaredNorm();
+  const double inv_1pc = s2 < 1e-8 ? 0.5 * (1.0 + 0.25 * s2) : 1.0 / (1.0 + c);
+  us = c * us + k.cross(us) + k * (k.dot(us) * inv_1pc);
   double s, co;
   if (std::abs(twist_angle) < 1e-4) {  // Taylor series, exact to round-off at this size
     const double t2 = twist_angle * twist_angle;
@@ -151,8 +161,10 @@ DEM_HOT_INLINE void carry_shear_displacement(Vec3& us, const Vec3& n_old, const 
 DEM_HOT_INLINE void advance_shear_displacement(Vec3& us, const Vec3& n_old, const Vec3& n, double arm_a,
                                                double arm_b, const Vec3& va, const Vec3& vb, const Vec3& wa,
                                                const Vec3& wb, double dt) {
-  const Vec3 n_mid = (n_old + n).normalized();
-  const Vec3 v_rel = (vb - arm_b * wb.cross(n_mid)) - (va + arm_a * wa.cross(n_mid));
+  // |n_old + n| = 2 cos(theta / 2): the bisector normalised to round-off without a square root.
+  const double dn2 = (n - n_old).squaredNorm();
+  const Vec3 n_mid = dn2 < 1e-8 ? Vec3((0.5 + 0.0625 * dn2) * (n_old + n)) : Vec3((n_old + n).normalized());
+  const Vec3 v_rel = contact_relative_velocity(n_mid, arm_a, arm_b, va, vb, wa, wb);
   const Vec3 du = (v_rel - n_mid * n_mid.dot(v_rel)) * dt;
   carry_shear_displacement(us, n_old, n, 0.5 * (wa + wb).dot(n_mid) * dt);
   us += du - n * n.dot(du);
@@ -178,9 +190,12 @@ struct ContactForce {
 // Eqs. 1, 2, 4, 5 for one contact over one time step; u_s must already hold this step's increment
 // (advance_shear_displacement). `tan_phi_residual` is tan(phi_r). `new_contact_D_eq` is the
 // equilibrium distance a separated pair gets when it touches; `release_distance` is the distance
-// beyond which an unbonded contact is dropped back to `separated`.
-DEM_HOT_INLINE ContactForce apply_contact_law(ContactStateRef c, const PairGeometry& g, double tan_phi_residual, double new_contact_D_eq,
-                                      double release_distance, double normal_dashpot, double shear_dashpot) {
+// beyond which an unbonded contact is dropped back to `separated`. The dashpots (N s/m) act on
+// `relative_velocity` (contact_relative_velocity; pass zero when they are off).
+DEM_HOT_INLINE ContactForce apply_contact_law(ContactStateRef c, const PairGeometry& g, double tan_phi_residual,
+                                              double new_contact_D_eq, double release_distance,
+                                              double normal_dashpot, double shear_dashpot,
+                                              const Vec3& relative_velocity) {
   ContactForce out;
   if (c.state == BondState::separated) {
     if (g.distance >= c.equilibrium_distance) return out;
@@ -211,7 +226,9 @@ DEM_HOT_INLINE ContactForce apply_contact_law(ContactStateRef c, const PairGeome
   if (c.state != BondState::bonded) {
     if (fn <= 0.0) {  // broken contacts carry compression only
       c.shear_displacement.setZero();
-      if (g.distance > release_distance) {
+      // (a bond that failed in this very step is released from the next one on: the caller only
+      // computes release_distance for contacts that entered the step unbonded)
+      if (out.failure == FailureMode::none && g.distance > release_distance) {
         c.state = BondState::separated;
         c.equilibrium_distance = new_contact_D_eq;
         c.tan_phi = tan_phi_residual;
@@ -235,8 +252,8 @@ DEM_HOT_INLINE ContactForce apply_contact_law(ContactStateRef c, const PairGeome
   }
 
   const Vec3& n = g.normal;
-  const double vn = g.relative_velocity.dot(n);
-  const Vec3 vt = g.relative_velocity - vn * n;
+  const double vn = relative_velocity.dot(n);
+  const Vec3 vt = relative_velocity - vn * n;
   const Vec3 shear_on_b = fs - shear_dashpot * vt;
   out.normal_force = fn;
   out.force_on_b = (fn - normal_dashpot * vn) * n + shear_on_b;

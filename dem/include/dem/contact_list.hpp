@@ -18,6 +18,7 @@ struct ContactList {
   std::vector<double> tensile_force_limit;   // T A_c, N (0 once broken)
   std::vector<double> cohesion_force;        // c A_c, N (0 once broken)
   std::vector<double> tan_phi;
+  std::vector<double> point_fraction;        // R_a / (R_a + R_b): where C sits on AB
   std::vector<BondState> state;
   std::vector<Vec3> shear_displacement;      // u_s, on the current contact plane
   std::vector<Vec3> normal;                  // contact normal at the last evaluation

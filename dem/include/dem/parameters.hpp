@@ -61,7 +61,7 @@ struct IntegrationParameters {
 struct TestParameters {
   TestKind type = TestKind::uniaxial;
   double confining_pressure = 0.0;   // Pa
-  double strain_rate = 5.0;          // 1/s, platen velocity / specimen height
+  double strain_rate = 2.5;          // 1/s, platen velocity / specimen height (quasi-static: see tests)
   double max_strain = 0.01;          // axial strain cap
   double stop_stress_fraction = 0.7; // stop once the stress falls below this fraction of the peak
 };

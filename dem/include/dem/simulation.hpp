@@ -95,7 +95,7 @@ public:
   // Mean |net force| over spheres divided by mean |contact force| over force-carrying contacts.
   double unbalanced_force_ratio() const;
   // Largest (D_eq - d) / D_eq over contacts in compression in the last step.
-  double max_contact_strain() const { return max_contact_strain_; }
+  double max_contact_strain() const;
   double mean_coordination() const;  // force-carrying contacts per sphere
 
   // Rebuilds the Verlet list, wall candidates and sphere-contact adjacency now.
@@ -135,7 +135,7 @@ private:
   double time_ = 0.0;
   std::int64_t step_ = 0;
   double tan_phi_residual_ = 0.0;
-  double max_contact_strain_ = 0.0;
+  bool overlap_exceeded_ = false;
   bool any_failure_ = false;
   bool non_finite_ = false;
   double max_step_displacement2_ = 0.0;
