@@ -5,7 +5,8 @@ add_library(dem
   src/neighbor_search.cpp
   src/packing.cpp
   src/simulation.cpp
-  src/uniaxial_test.cpp
+  src/laboratory_test.cpp
+  src/membrane.cpp
   src/wall.cpp
 )
 target_include_directories(dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

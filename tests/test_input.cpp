@@ -76,7 +76,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"contact.fricton_deg=30", "unknown input key 'contact.fricton_deg'"},
                       BadCase{"contacts.E_c_GPa=30", "unknown input section 'contacts'"},
                       BadCase{"specimen.packing=hexagonal", "random | fcc"},
-                      BadCase{"test.type=triaxial", "not available yet"},
+                      BadCase{"test.type=brazilian", "uniaxial | triaxial | tension | hydrostatic"},
                       BadCase{"platens.type=fem", "not available yet"},
                       BadCase{"integration.timestep_safety=0", "integration.timestep_safety"},
                       BadCase{"integration.timestep_safety=2", "integration.timestep_safety"},

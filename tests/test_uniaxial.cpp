@@ -1,7 +1,7 @@
 // Integration tests of the first laboratory test: unconfined compression between rigid
 // frictionless platens on a small random specimen.
 #include "dem/packing.hpp"
-#include "dem/uniaxial_test.hpp"
+#include "dem/laboratory_test.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -32,7 +32,7 @@ const Particles& packing() {
 TEST(Uniaxial, RunsToPostPeakAndCrackLogMatchesBondStates) {
   const Parameters p = small_specimen();
   auto sim = make_bonded_simulation(packing(), p);
-  const TestResult r = run_uniaxial_compression(*sim, p);
+  const TestResult r = run_laboratory_test(*sim, p);
   EXPECT_EQ(r.stop_reason, "post_peak");
   EXPECT_GT(r.macro.peak_stress, 10e6);
   EXPECT_GT(r.macro.E_tangent, 20e9);
@@ -48,7 +48,9 @@ TEST(Uniaxial, RunsToPostPeakAndCrackLogMatchesBondStates) {
   for (const HistoryRow& row : r.history) {
     if (row.n_tensile + row.n_shear > 0) break;
     const double mean = 0.5 * (row.stress_top + row.stress_bottom);
-    if (mean > 0.2 * r.macro.peak_stress) EXPECT_NEAR(row.stress_top / row.stress_bottom, 1.0, 0.05);
+    if (mean > 0.2 * r.macro.peak_stress) {
+      EXPECT_NEAR(row.stress_top / row.stress_bottom, 1.0, 0.05);
+    }
   }
 }
 
@@ -59,10 +61,10 @@ TEST(Uniaxial, RunsToPostPeakAndCrackLogMatchesBondStates) {
 TEST(Uniaxial, HalvingTheStrainRateChangesTheCurveAndStrengthLittle) {
   Parameters p = small_specimen();
   auto a = make_bonded_simulation(packing(), p);
-  const TestResult ra = run_uniaxial_compression(*a, p);
+  const TestResult ra = run_laboratory_test(*a, p);
   p.test.strain_rate *= 0.5;
   auto b = make_bonded_simulation(packing(), p);
-  const TestResult rb = run_uniaxial_compression(*b, p);
+  const TestResult rb = run_laboratory_test(*b, p);
   auto stress_at = [](const TestResult& r, double strain) {
     for (const HistoryRow& row : r.history)
       if (row.axial_strain >= strain) return 0.5 * (row.stress_top + row.stress_bottom);
@@ -83,7 +85,7 @@ TEST(Determinism, OneAndTwoThreadsGiveIdenticalForces) {
     auto sim = make_bonded_simulation(packing(), p);
     Parameters q = p;
     q.test.max_strain = 0.004;  // well into cracking
-    run_uniaxial_compression(*sim, q);
+    run_laboratory_test(*sim, q);
     return std::make_pair(sim->particles().force, sim->failures().size());
   };
   const auto one = run(1);

@@ -3,7 +3,7 @@
 #include "dem/input.hpp"
 #include "dem/output.hpp"
 #include "dem/packing.hpp"
-#include "dem/uniaxial_test.hpp"
+#include "dem/laboratory_test.hpp"
 
 #include <nlohmann/json.hpp>
 #include <omp.h>
@@ -165,7 +165,7 @@ int run(const CommonOptions& o) {
   RunObserver observer(out);
   dem::TestResult r;
   try {
-    r = dem::run_uniaxial_compression(*sim, p, &observer);
+    r = dem::run_laboratory_test(*sim, p, &observer);
   } catch (const dem::InstabilityError& e) {
     dem::write_history_csv(out / "history.csv", {});
     quarantine(out, e.what());
@@ -175,8 +175,22 @@ int run(const CommonOptions& o) {
   dem::write_history_csv(out / "history.csv", r.history);
   dem::write_failures_csv(out / "cracks.csv", sim->failures());
   const dem::MacroProperties& m = r.macro;
+  const char* test_names[] = {"uniaxial", "triaxial", "tension", "hydrostatic"};
+  const std::string test_name = test_names[static_cast<int>(p.test.type)];
   json j = {
-      {"test", "uniaxial"},
+      {"test", test_name},
+      {"confining_MPa", r.confining_pressure * 1e-6},
+      {"peak_deviator_MPa", r.peak_deviator * 1e-6},
+      {"tensile_strength_MPa", r.tensile_strength * 1e-6},
+      {"bulk_modulus_GPa", r.bulk_modulus * 1e-9},
+      {"love_platen_difference", r.love_platen_difference},
+      {"membrane", {{"area", p.test.membrane_current_area ? "current" : "initial"},
+                    {"area_m2", r.membrane_area},
+                    {"particles", r.membrane_particles},
+                    {"gained", r.membrane_gained},
+                    {"lost", r.membrane_lost},
+                    {"reidentify_interval_steps", p.test.membrane_interval}}},
+      {"confinement_steps", r.confinement_steps},
       {"E_GPa", m.E_tangent * 1e-9},
       {"E_secant_GPa", m.E_secant * 1e-9},
       {"nu", m.nu},
@@ -203,7 +217,14 @@ int run(const CommonOptions& o) {
       {"parameters", json::parse(dem::parameters_as_json(p))},
   };
   write_json(out / "summary.json", j);
-  std::cout << std::setprecision(4) << "uniaxial: E " << m.E_tangent * 1e-9 << " GPa (secant "
+  std::cout << std::setprecision(4) << test_name << ": ";
+  if (p.test.type == dem::TestKind::hydrostatic)
+    std::cout << "p " << r.confining_pressure * 1e-6 << " MPa, bulk modulus " << r.bulk_modulus * 1e-9 << " GPa; ";
+  else if (p.test.type == dem::TestKind::tension)
+    std::cout << "tensile strength " << r.tensile_strength * 1e-6 << " MPa; ";
+  else if (p.test.type == dem::TestKind::triaxial)
+    std::cout << "p " << r.confining_pressure * 1e-6 << " MPa, peak deviator " << r.peak_deviator * 1e-6 << " MPa; ";
+  std::cout << "E " << m.E_tangent * 1e-9 << " GPa (secant "
             << m.E_secant * 1e-9 << "), nu " << m.nu << ", peak " << m.peak_stress * 1e-6 << " MPa at strain "
             << m.strain_at_peak << "; " << sim->n_failures(dem::FailureMode::tensile) << " tensile, "
             << sim->n_failures(dem::FailureMode::shear) << " shear failures; " << r.steps << " steps in "

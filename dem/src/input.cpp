@@ -186,7 +186,7 @@ const std::vector<Key>& keys() {
     k.push_back(choice_key<TestKind>("test.type",
         {{"uniaxial", TestKind::uniaxial}, {"triaxial", TestKind::triaxial}, {"tension", TestKind::tension},
          {"hydrostatic", TestKind::hydrostatic}},
-        [](Parameters& p) -> TestKind& { return p.test.type; }, "laboratory test", {"triaxial", "tension", "hydrostatic"}));
+        [](Parameters& p) -> TestKind& { return p.test.type; }, "laboratory test (Sections 3.2, 4.4)"));
     k.push_back(real_key("test.confining_MPa", 0, 1e4, false, 1e6, [](Parameters& p) -> double& { return p.test.confining_pressure; },
         "confining pressure (triaxial)"));
     k.push_back(real_key("test.strain_rate_per_s", 0, 1e4, true, 1.0, [](Parameters& p) -> double& { return p.test.strain_rate; },
@@ -195,6 +195,11 @@ const std::vector<Key>& keys() {
         "stop at this axial strain"));
     k.push_back(real_key("test.stop_stress_fraction", 0, 1, false, 1.0, [](Parameters& p) -> double& { return p.test.stop_stress_fraction; },
         "stop once the stress falls below this fraction of the peak"));
+    k.push_back(int_key("test.membrane_interval_steps", 1, 100000000, [](Parameters& p) -> int& { return p.test.membrane_interval; },
+        "steps between re-identifications of the membrane boundary spheres (Sec. 3.1)"));
+    k.push_back(choice_key<bool>("test.membrane_area", {{"initial", false}, {"current", true}},
+        [](Parameters& p) -> bool& { return p.test.membrane_current_area; },
+        "A_b of Eq. 6: the initial lateral area (paper) or the current, bulged one"));
     // platens
     k.push_back(choice_key<PlatenKind>("platens.type", {{"rigid", PlatenKind::rigid}, {"fem", PlatenKind::fem}},
         [](Parameters& p) -> PlatenKind& { return p.platens.type; }, "rigid walls or deformable FEM platens", {"fem"}));

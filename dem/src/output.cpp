@@ -122,13 +122,15 @@ void PvdSeries::write() const {
 void write_history_csv(const std::filesystem::path& path, const std::vector<HistoryRow>& rows) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write '" + path.string() + "'");
-  out << "step,time_s,axial_strain,axial_stress_top_MPa,axial_stress_bottom_MPa,lateral_strain,"
-         "volumetric_strain,n_tensile_failures,n_shear_failures,n_residual_slips,kinetic_energy_J,"
-         "unbalanced_force_ratio\n";
+  out << "stage,step,time_s,confining_MPa,axial_strain,axial_stress_top_MPa,axial_stress_bottom_MPa,"
+         "lateral_strain,volumetric_strain,love_axial_stress_MPa,love_lateral_stress_MPa,n_tensile_failures,"
+         "n_shear_failures,n_residual_slips,kinetic_energy_J,unbalanced_force_ratio\n";
   out << std::setprecision(10);
   for (const HistoryRow& r : rows)
-    out << r.step << ',' << r.time << ',' << r.axial_strain << ',' << r.stress_top * 1e-6 << ','
-        << r.stress_bottom * 1e-6 << ',' << r.lateral_strain << ',' << r.volumetric_strain << ',' << r.n_tensile
+    out << (r.stage == 0 ? "confinement" : "axial") << ',' << r.step << ',' << r.time << ','
+        << r.confining_pressure * 1e-6 << ',' << r.axial_strain << ',' << r.stress_top * 1e-6 << ','
+        << r.stress_bottom * 1e-6 << ',' << r.lateral_strain << ',' << r.volumetric_strain << ','
+        << r.love_axial_stress * 1e-6 << ',' << r.love_lateral_stress * 1e-6 << ',' << r.n_tensile
         << ',' << r.n_shear << ',' << r.n_residual << ',' << r.kinetic_energy << ',' << r.unbalanced_force_ratio
         << '\n';
 }

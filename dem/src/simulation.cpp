@@ -40,7 +40,7 @@ Simulation::Simulation(Particles particles, ContactList contacts, const Paramete
 }
 
 std::size_t Simulation::add_wall(Wall w) {
-  w.resize(particles_.size());
+  if (w.shear_displacement.size() != particles_.size()) w.resize(particles_.size());  // keeps glue
   w.find_candidates(particles_, skin_);
   walls_.push_back(std::move(w));
   return walls_.size() - 1;

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "dem/simulation.hpp"
-#include "dem/uniaxial_test.hpp"
+#include "dem/laboratory_test.hpp"
 
 #include <filesystem>
 #include <fstream>

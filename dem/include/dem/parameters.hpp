@@ -64,6 +64,8 @@ struct TestParameters {
   double strain_rate = 2.5;          // 1/s, platen velocity / specimen height (quasi-static: see tests)
   double max_strain = 0.01;          // axial strain cap
   double stop_stress_fraction = 0.7; // stop once the stress falls below this fraction of the peak
+  int membrane_interval = 100;       // steps between re-identifications of the membrane spheres
+  bool membrane_current_area = false; // Eq. 6 with the current (bulged) lateral area, not the initial
 };
 
 struct PlatenParameters {

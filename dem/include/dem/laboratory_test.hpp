@@ -1,0 +1,88 @@
+// Laboratory tests on the bonded specimen (Sections 3.2, 4.4): uniaxial and triaxial compression,
+// hydrostatic loading and direct tension, between rigid platens.
+//
+//   uniaxial:    bottom platen fixed, top platen driven down at strain_rate * H0.
+//   triaxial:    confinement first: the membrane (Eq. 6, dem/membrane.hpp) and both platens
+//                (servo-controlled to the same stress) bring the all-round pressure up to p and hold
+//                it to equilibrium; then axial loading as in the uniaxial test at constant p.
+//   hydrostatic: the confinement stage alone, recording volumetric strain against pressure.
+//   tension:     spheres within the interaction range of the platens are glued to them
+//                (unbreakable, Section 4.4); the top platen is pulled up at strain_rate * H0.
+// Axial stress: platen force over the initial cross-section (compression positive); axial strain:
+// platen approach over the height at the start of axial loading; lateral strain: mean radial
+// displacement of the lateral boundary spheres over the specimen radius. Axial loading stops at
+// test.max_strain, or once the stress has fallen below test.stop_stress_fraction of its peak after
+// the specimen is damaged. The average stress tensor of the assembly (Love-Weber, from the contact
+// forces) is sampled beside the platen stress.
+#pragma once
+
+#include "dem/measurement.hpp"
+#include "dem/parameters.hpp"
+#include "dem/simulation.hpp"
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace dem {
+
+struct HistoryRow {
+  int stage;               // 0 confinement, 1 axial loading
+  std::int64_t step;
+  double time;             // s
+  double confining_pressure;  // Pa (membrane)
+  double axial_strain;     // compression positive (tension tests: extension negative)
+  double stress_top;       // Pa, compression positive
+  double stress_bottom;    // Pa
+  double lateral_strain;   // expansion positive
+  double volumetric_strain;  // compression positive
+  double love_axial_stress;  // Pa, compression positive, average stress tensor zz
+  double love_lateral_stress;  // Pa, mean of xx and yy
+  std::int64_t n_tensile, n_shear, n_residual;
+  double kinetic_energy;   // J
+  double unbalanced_force_ratio;
+};
+
+struct TestResult {
+  std::vector<HistoryRow> history;
+  MacroProperties macro;                 // compression: from the axial stage
+  double confining_pressure = 0.0;       // Pa
+  double peak_deviator = 0.0;            // Pa, peak (sigma_1 - p)
+  double tensile_strength = 0.0;         // Pa, tension test: peak tensile platen stress
+  double crack_initiation_stress = 0.0;  // Pa, stress when failures first exceed 0.5% of the bonds
+  double bulk_modulus = 0.0;             // Pa, hydrostatic: p / volumetric strain
+  double love_platen_difference = 0.0;   // (Love-Weber zz - platen) / platen at the peak
+  std::int64_t membrane_gained = 0, membrane_lost = 0;
+  std::size_t membrane_particles = 0;
+  double membrane_area = 0.0;            // m^2, A_b used at the end
+  std::int64_t steps = 0, confinement_steps = 0;
+  double wall_s = 0.0;
+  double time_step = 0.0;                // s
+  double height0 = 0.0;                  // m, at the start of axial loading
+  double area0 = 0.0;                    // m^2
+  std::size_t n_particles = 0, n_bonds_initial = 0, n_bonds_final = 0;
+  std::string stop_reason;
+};
+
+// Called by the protocol while it runs (output and progress live outside the engine).
+struct TestObserver {
+  virtual ~TestObserver() = default;
+  virtual void on_start(const Simulation&, const TestResult&) {}
+  virtual void on_sample(const Simulation&, const HistoryRow&, double /*progress_fraction*/) {}
+  virtual void on_frame(const Simulation&, double /*axial_strain*/) {}
+  virtual void on_finish(const Simulation&, const TestResult&) {}
+};
+
+// Bonds the packing (Section 2.1) and returns the engine ready for a test.
+std::unique_ptr<Simulation> make_bonded_simulation(Particles s, const Parameters& p);
+
+// Runs the test that p.test.type names.
+TestResult run_laboratory_test(Simulation& sim, const Parameters& p, TestObserver* observer = nullptr);
+
+// Average (Love-Weber) stress tensor, tension positive, of the contacts whose spheres both satisfy
+// `in_region`, over the volume `volume` (m^3).
+Eigen::Matrix3d average_stress(const Simulation& sim, const std::vector<char>& in_region, double volume);
+
+}  // namespace dem
