@@ -22,8 +22,6 @@ add_library(rockdem_flags INTERFACE)
 target_compile_options(rockdem_flags INTERFACE
   -Wall -Wextra
   $<$<CONFIG:Release>:-O3 -DNDEBUG>
-  # sqrt without the errno branch; changes no result (no reassociation, no fast-math).
-  -fno-math-errno
   $<$<CONFIG:RelWithDebInfo>:-O2 -g -DNDEBUG>
   $<$<CONFIG:Debug>:-O0 -g>)
 if(ROCKDEM_NATIVE)

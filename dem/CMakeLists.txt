@@ -5,6 +5,7 @@ add_library(dem
   src/neighbor_search.cpp
   src/packing.cpp
   src/simulation.cpp
+  src/simulation_state.cpp
   src/laboratory_test.cpp
   src/membrane.cpp
   src/wall.cpp

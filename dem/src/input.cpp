@@ -195,6 +195,15 @@ const std::vector<Key>& keys() {
         "stop at this axial strain"));
     k.push_back(real_key("test.stop_stress_fraction", 0, 1, false, 1.0, [](Parameters& p) -> double& { return p.test.stop_stress_fraction; },
         "stop once the stress falls below this fraction of the peak"));
+    k.push_back(choice_key<LoadingMode>("test.loading", {{"velocity", LoadingMode::velocity}, {"incremental", LoadingMode::incremental}},
+        [](Parameters& p) -> LoadingMode& { return p.test.loading; },
+        "axial loading: constant platen velocity, or displacement increments held to platen balance (Sec. 3.2)"));
+    k.push_back(real_key("test.strain_increment", 0, 0.01, true, 1.0, [](Parameters& p) -> double& { return p.test.strain_increment; },
+        "incremental loading: first axial strain increment (enlarged x1.5 when balance comes fast)"));
+    k.push_back(real_key("test.balance_tolerance", 0, 1, true, 1.0, [](Parameters& p) -> double& { return p.test.balance_tolerance; },
+        "incremental loading: accept an increment when |top - bottom| / mean platen stress is below"));
+    k.push_back(int_key("test.max_hold_steps", 1, 100000000, [](Parameters& p) -> int& { return p.test.max_hold_steps; },
+        "incremental loading: accept an increment unbalanced after this many steps"));
     k.push_back(int_key("test.membrane_interval_steps", 1, 100000000, [](Parameters& p) -> int& { return p.test.membrane_interval; },
         "steps between re-identifications of the membrane boundary spheres (Sec. 3.1)"));
     k.push_back(choice_key<bool>("test.membrane_area", {{"initial", false}, {"current", true}},

@@ -190,13 +190,40 @@ TestResult run_laboratory_test(Simulation& sim, const Parameters& p, TestObserve
     const double pressure = r.confining_pressure;
     std::vector<StressStrainPoint> curve;
     const std::int64_t axial0 = sim.step_count();
+    const bool incremental = p.test.loading == LoadingMode::incremental;
+    if (incremental) sim.walls()[f.top].velocity.setZero();
+    double increment = p.test.strain_increment * h0;
+    Wall& top = sim.walls()[f.top];
+    const Wall& bottom = sim.walls()[f.bottom];
     while (true) {
-      sim.step();
+      if (incremental) {
+        // Section 3.2: "the top-end displacement is increased by a certain amount, and this
+        // displacement is then kept constant until the system reaches equilibrium", judged by the
+        // balance of the two platen stresses.
+        sim.translate_wall(f.top, Vec3(0, 0, -sign * increment));
+        int held = 0;
+        bool balanced = false;
+        while (held < p.test.max_hold_steps) {
+          sim.step();
+          ++held;
+          const double st = top.force_on_wall.z(), sb = -bottom.force_on_wall.z();
+          const double mean = 0.5 * std::abs(st + sb);
+          if (held >= 10 && mean > 0.0 && std::abs(st - sb) < p.test.balance_tolerance * mean) {
+            balanced = true;
+            break;
+          }
+        }
+        ++r.increments;
+        if (!balanced) ++r.unbalanced_increments;
+        if (balanced && held < 100) increment = std::min(1.5 * increment, 5.0 * p.test.strain_increment * h0);
+      } else {
+        sim.step();
+      }
       const std::int64_t k = sim.step_count() - axial0;
       const double strain = sign * (h0 - gap(sim, f)) / h0;  // loading strain, positive
       std::string stop;
       if (strain >= p.test.max_strain) stop = "max_strain";
-      if (k % interval != 0 && stop.empty()) continue;
+      if (!incremental && k % interval != 0 && stop.empty()) continue;
 
       const HistoryRow row = sample(sim, f, 1, pressure, h0, membrane ? membrane->boundary() : fixed_boundary);
       r.history.push_back(row);

@@ -59,9 +59,15 @@ MacroProperties macro_properties(const std::vector<StressStrainPoint>& curve) {
     }
   m.strain_at_peak = curve[m.peak_index].axial_strain;
   std::vector<double> ea, sa, el;
+  // The window is the first rise through 40-60% of the peak: it ends at 60%, or at the first drop
+  // of more than 2% of the peak below the running maximum (a crack burst before the peak), whose
+  // reloading branch would mix post-damage points into the elastic moduli.
+  double running_max = 0.0;
   for (std::size_t i = 0; i <= m.peak_index; ++i) {
     const double f = curve[i].axial_stress / m.peak_stress;
-    if (f >= 0.4 && f <= 0.6) {
+    if (f > 0.6 || curve[i].axial_stress < running_max - 0.02 * m.peak_stress) break;
+    running_max = std::max(running_max, curve[i].axial_stress);
+    if (f >= 0.4) {
       ea.push_back(curve[i].axial_strain);
       sa.push_back(curve[i].axial_stress);
       el.push_back(curve[i].lateral_strain);

@@ -46,6 +46,11 @@ std::size_t Simulation::add_wall(Wall w) {
   return walls_.size() - 1;
 }
 
+void Simulation::translate_wall(std::size_t w, const Vec3& d) {
+  walls_[w].point += d;
+  wall_travel_ += d.norm();
+}
+
 void Simulation::refresh_neighbours() {
   const auto t0 = Clock::now();
   const ContactParameters& cp = parameters_.contact;

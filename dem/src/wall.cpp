@@ -45,6 +45,7 @@ void Wall::glue(const Particles& s, double reach) {
 
 void Wall::apply(Particles& s, double dt) {
   Vec3 total = Vec3::Zero();
+  double normal_sum = 0.0;
   int touching = 0;
   for (const std::int32_t i : candidates) {
     Vec3 n;
@@ -80,9 +81,11 @@ void Wall::apply(Particles& s, double dt) {
     s.force[i] += f;
     s.torque[i] += arm.cross(fs);
     total -= f;
+    normal_sum += fn;
     ++touching;
   }
   force_on_wall = total;
+  normal_force_sum = normal_sum;
   n_contacts = touching;
 }
 

@@ -8,6 +8,10 @@
 //   hydrostatic: the confinement stage alone, recording volumetric strain against pressure.
 //   tension:     spheres within the interaction range of the platens are glued to them
 //                (unbreakable, Section 4.4); the top platen is pulled up at strain_rate * H0.
+// Axial loading is either at constant platen velocity (test.loading: velocity), or as the paper
+// does it (incremental): the top platen jumps by an increment, then holds until the top and bottom
+// platen stresses differ by less than test.balance_tolerance; the increment grows by 1.5 (up to 5x
+// the first) when the balance came within 100 steps.
 // Axial stress: platen force over the initial cross-section (compression positive); axial strain:
 // platen approach over the height at the start of axial loading; lateral strain: mean radial
 // displacement of the lateral boundary spheres over the specimen radius. Axial loading stops at
@@ -54,6 +58,8 @@ struct TestResult {
   double crack_initiation_stress = 0.0;  // Pa, stress when failures first exceed 0.5% of the bonds
   double bulk_modulus = 0.0;             // Pa, hydrostatic: p / volumetric strain
   double love_platen_difference = 0.0;   // (Love-Weber zz - platen) / platen at the peak
+  std::int64_t increments = 0;            // incremental loading: accepted increments
+  std::int64_t unbalanced_increments = 0; // ... of which accepted after test.max_hold_steps
   std::int64_t membrane_gained = 0, membrane_lost = 0;
   std::size_t membrane_particles = 0;
   double membrane_area = 0.0;            // m^2, A_b used at the end

@@ -25,7 +25,7 @@ struct StressStrainPoint {
 struct MacroProperties {
   double peak_stress = 0.0;      // Pa
   double strain_at_peak = 0.0;
-  double E_tangent = 0.0;        // Pa, least-squares slope over 40-60% of the peak, pre-peak
+  double E_tangent = 0.0;        // Pa, least-squares slope over the first rise through 40-60% of the peak
   double E_secant = 0.0;         // Pa, stress / strain at 50% of the peak
   double nu = 0.0;               // d(lateral expansion)/d(axial compression) over the same window
   std::size_t peak_index = 0;

@@ -17,6 +17,9 @@ inline double deg_to_rad(double deg) { return deg * pi / 180.0; }
 enum class PackingKind { random, fcc };
 enum class TestKind { uniaxial, triaxial, tension, hydrostatic };
 enum class PlatenKind { rigid, fem };
+// Axial loading (Section 3.2): displacement increments each held until the platens balance (the
+// paper), or a constant platen velocity (faster; for comparison).
+enum class LoadingMode { incremental, velocity };
 
 // Where contacts that form after packing put their equilibrium distance (Section 2.1). The paper
 // uses the interaction range, lambda (Ra + Rb); sum_of_radii makes late contacts start at touch.
@@ -64,6 +67,10 @@ struct TestParameters {
   double strain_rate = 2.5;          // 1/s, platen velocity / specimen height (quasi-static: see tests)
   double max_strain = 0.01;          // axial strain cap
   double stop_stress_fraction = 0.7; // stop once the stress falls below this fraction of the peak
+  LoadingMode loading = LoadingMode::velocity;
+  double strain_increment = 2e-5;    // incremental loading: first axial strain increment
+  double balance_tolerance = 0.01;   // |top - bottom| / mean platen stress that accepts an increment
+  int max_hold_steps = 20000;        // an increment is accepted unbalanced after this many steps
   int membrane_interval = 100;       // steps between re-identifications of the membrane spheres
   bool membrane_current_area = false; // Eq. 6 with the current (bulged) lateral area, not the initial
 };

@@ -10,6 +10,7 @@
 #include "dem/contact_list.hpp"
 #include "dem/parameters.hpp"
 #include "dem/particles.hpp"
+#include "dem/state_io.hpp"
 #include "dem/wall.hpp"
 
 #include <cstdint>
@@ -70,6 +71,8 @@ public:
   std::vector<Wall>& walls() { return walls_; }
   const std::vector<Wall>& walls() const { return walls_; }
   std::size_t add_wall(Wall w);
+  // Moves a plane wall by `d` at once (displacement-controlled loading); counted for the Verlet list.
+  void translate_wall(std::size_t w, const Vec3& d);
   void add_hook(std::shared_ptr<ForceHook> hook) { hooks_.push_back(std::move(hook)); }
   const Parameters& parameters() const { return parameters_; }
 
@@ -102,6 +105,12 @@ public:
   void refresh_neighbours();
   double verlet_skin() const { return skin_; }
 
+
+  // Checkpoints: everything a step reads (particles, contacts with their history, walls, Verlet
+  // bookkeeping, clock, failure log). Hooks keep their own state; the loading protocol saves them.
+  void save_state(StateWriter& w) const;
+  // Replaces this simulation's state with a saved one; parameters stay those of the constructor.
+  void load_state(StateReader& r);
 
   const StepTimers& timers() const { return timers_; }
   void reset_timers() { timers_ = StepTimers{}; }

@@ -33,6 +33,7 @@ struct Wall {
 
   // Results of the last evaluation.
   Vec3 force_on_wall = Vec3::Zero();  // N, sum of the sphere forces on the wall
+  double normal_force_sum = 0.0;      // N, sum of the normal force magnitudes (cylinder: radial load)
   int n_contacts = 0;
 
   // Distance from the wall surface to the sphere centre, positive inside, and the inward normal.

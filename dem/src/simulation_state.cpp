@@ -1,0 +1,137 @@
+// Simulation::save_state / load_state (dem/simulation.hpp): checkpoint blocks in a fixed order.
+#include "dem/simulation.hpp"
+
+namespace dem {
+
+namespace {
+
+template <class IO, class P>
+void particles_io(IO& io, P& s) {
+  io.tag("particles");
+  io.values(s.position);
+  io.values(s.velocity);
+  io.values(s.angular_velocity);
+  io.values(s.force);
+  io.values(s.torque);
+  io.values(s.reference_position);
+  io.values(s.radius);
+  io.values(s.mass);
+  io.values(s.inertia);
+  io.values(s.prescribed);
+  io.values(s.broken_bonds);
+}
+
+template <class IO, class C>
+void contacts_io(IO& io, C& c) {
+  io.tag("contacts");
+  io.values(c.a);
+  io.values(c.b);
+  io.values(c.equilibrium_distance);
+  io.values(c.kn);
+  io.values(c.ks);
+  io.values(c.tensile_force_limit);
+  io.values(c.cohesion_force);
+  io.values(c.tan_phi);
+  io.values(c.point_fraction);
+  io.values(c.state);
+  io.values(c.shear_displacement);
+  io.values(c.normal);
+  io.values(c.force_on_b);
+  io.values(c.moment_direction);
+  io.values(c.arm_a);
+  io.values(c.arm_b);
+  io.values(c.normal_force);
+  io.values(c.failure);
+}
+
+template <class IO, class W>
+void wall_io(IO& io, W& w) {
+  io.tag("wall");
+  io.value(w.shape);
+  io.value(w.point);
+  io.value(w.normal);
+  io.value(w.radius);
+  io.value(w.velocity);
+  io.value(w.radial_velocity);
+  io.value(w.friction);
+  io.value(w.E_c);
+  io.value(w.ks_kn);
+  io.values(w.shear_displacement);
+  io.values(w.glue_distance);
+  io.values(w.candidates);
+  io.value(w.force_on_wall);
+  io.value(w.normal_force_sum);
+  io.value(w.n_contacts);
+}
+
+}  // namespace
+
+void Simulation::save_state(StateWriter& io) const {
+  particles_io(io, particles_);
+  contacts_io(io, contacts_);
+  io.tag("walls");
+  io.value(static_cast<std::uint64_t>(walls_.size()));
+  for (const Wall& w : walls_) wall_io(io, w);
+  io.tag("clock");
+  io.values(position_at_rebuild_);
+  io.value(max_displacement2_);
+  io.value(wall_travel_);
+  io.value(dt_);
+  io.value(auto_time_step_);
+  io.value(time_);
+  io.value(step_);
+  io.value(n_rebuilds_);
+  io.tag("failures");
+  io.value(static_cast<std::uint64_t>(failures_.size()));
+  for (const FailureEvent& e : failures_) {
+    io.value(e.step);
+    io.value(e.time);
+    io.value(e.a);
+    io.value(e.b);
+    io.value(e.mode);
+    io.value(e.position);
+  }
+  for (const std::int64_t n : failure_counts_) io.value(n);
+}
+
+void Simulation::load_state(StateReader& io) {
+  Particles s;
+  particles_io(io, s);
+  if (s.size() != particles_.size())
+    throw std::runtime_error("checkpoint: it holds " + std::to_string(s.size()) + " particles, the specimen " +
+                             std::to_string(particles_.size()));
+  particles_ = std::move(s);
+  contacts_io(io, contacts_);
+  io.tag("walls");
+  std::uint64_t n_walls = 0;
+  io.value(n_walls);
+  if (n_walls > 64) throw std::runtime_error("checkpoint: corrupt wall count");
+  walls_.assign(n_walls, Wall{});
+  for (Wall& w : walls_) wall_io(io, w);
+  io.tag("clock");
+  io.values(position_at_rebuild_);
+  io.value(max_displacement2_);
+  io.value(wall_travel_);
+  io.value(dt_);
+  io.value(auto_time_step_);
+  io.value(time_);
+  io.value(step_);
+  io.value(n_rebuilds_);
+  io.tag("failures");
+  std::uint64_t n_failures = 0;
+  io.value(n_failures);
+  if (n_failures > (std::uint64_t(1) << 32)) throw std::runtime_error("checkpoint: corrupt failure count");
+  failures_.resize(n_failures);
+  for (FailureEvent& e : failures_) {
+    io.value(e.step);
+    io.value(e.time);
+    io.value(e.a);
+    io.value(e.b);
+    io.value(e.mode);
+    io.value(e.position);
+  }
+  for (std::int64_t& n : failure_counts_) io.value(n);
+  build_adjacency();
+}
+
+}  // namespace dem
