@@ -8,7 +8,7 @@ target_link_libraries(unit_tests PRIVATE dem_io verification GTest::gtest_main)
 set(test_env "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${test_env}")
 
-add_executable(integration_tests test_uniaxial.cpp test_laboratory.cpp)
+add_executable(integration_tests test_uniaxial.cpp test_laboratory.cpp test_checkpoint.cpp)
 target_link_libraries(integration_tests PRIVATE dem_io GTest::gtest_main)
 gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration ENVIRONMENT "${test_env}")
 
@@ -42,3 +42,11 @@ add_test(NAME cli_run_small_uniaxial
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=${rockdem_exe} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_run
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run.cmake)
 set_tests_properties(cli_run_small_uniaxial PROPERTIES LABELS integration)
+
+# Checkpoints: killed part-way and resumed with --resume DIR, a run ends as an uninterrupted one.
+add_test(NAME cli_resume_after_kill
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=${rockdem_exe} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_resume
+                 -DKILL_AFTER_S=2.5 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_resume.cmake)
+set_tests_properties(cli_resume_after_kill PROPERTIES LABELS integration)
+add_test(NAME cli_resume_not_a_run_dir COMMAND ${rockdem_exe} run --resume ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(cli_resume_not_a_run_dir PROPERTIES PASS_REGULAR_EXPRESSION "rockdem: --resume .*not a run directory")

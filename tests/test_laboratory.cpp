@@ -79,6 +79,51 @@ TEST(Hydrostatic, ConfinementGivesEqualPrincipalStressesAndBalancedPlatens) {
   EXPECT_NEAR(ev.maxCoeff() / ev.minCoeff(), 1.0, 0.10) << "principal stresses " << ev.transpose();
 }
 
+TEST(Hydrostatic, ServoControlledLateralWallHoldsThePressure) {
+  Parameters p = small_specimen();
+  p.test.type = TestKind::hydrostatic;
+  p.test.confining_pressure = 10e6;
+  p.test.lateral_boundary = LateralBoundary::servo_wall;
+  auto sim = make_bonded_simulation(packing(), p);
+  const TestResult r = run_laboratory_test(*sim, p);
+  EXPECT_EQ(r.stop_reason, "confined");
+  EXPECT_EQ(r.membrane_particles, 0u);
+  const Wall& wall = sim->walls().back();
+  ASSERT_EQ(wall.shape, WallShape::cylinder);
+  const double h = sim->walls()[1].point.z() - sim->walls()[0].point.z();
+  const double wall_stress = wall.normal_force_sum / (2.0 * pi * wall.radius * h);
+  EXPECT_NEAR(wall_stress / 10e6, 1.0, 0.02);
+  const HistoryRow& last = r.history.back();
+  EXPECT_NEAR(last.stress_top / 10e6, 1.0, 0.01);
+  EXPECT_NEAR(last.stress_bottom / 10e6, 1.0, 0.01);
+  EXPECT_GT(last.volumetric_strain, 0.0);
+  EXPECT_LT(last.lateral_strain, 0.0);  // pushed in
+  // The wall presses only: no net lateral force, no torque about the axis.
+  EXPECT_LT(std::hypot(wall.force_on_wall.x(), wall.force_on_wall.y()), 0.05 * wall.normal_force_sum);
+}
+
+TEST(Incremental, EveryAcceptedIncrementHasBalancedPlatens) {
+  // Section 3.2: an increment is accepted once the top and bottom platen stresses differ by less
+  // than the tolerance; every history row is taken at an acceptance.
+  Parameters p = small_specimen();
+  p.test.loading = LoadingMode::incremental;
+  p.test.max_strain = 2e-3;
+  p.test.balance_tolerance = 0.01;
+  auto sim = make_bonded_simulation(packing(), p);
+  const TestResult r = run_laboratory_test(*sim, p);
+  ASSERT_GT(r.increments, 20);
+  EXPECT_EQ(r.unbalanced_increments, 0);
+  int rows = 0;
+  for (const HistoryRow& row : r.history) {
+    if (row.stage != 1) continue;
+    ++rows;
+    const double mean = 0.5 * (row.stress_top + row.stress_bottom);
+    EXPECT_LT(std::abs(row.stress_top - row.stress_bottom), 0.01 * std::abs(mean)) << "step " << row.step;
+  }
+  EXPECT_EQ(rows, r.increments);
+  EXPECT_GT(r.macro.E_tangent, 20e9);
+}
+
 TEST(Triaxial, ConfinementRaisesStrength) {
   Parameters p = small_specimen();
   auto a = make_bonded_simulation(packing(), p);
@@ -102,4 +147,19 @@ TEST(Tension, GluedPlatensFailTheSpecimenByTensileBreaks) {
   EXPECT_GT(r.tensile_strength, 1e6);
   EXPECT_LT(r.tensile_strength, 34.2e6);  // below the contact strength T
   EXPECT_GT(sim->n_failures(FailureMode::tensile), 10 * std::max<std::int64_t>(1, sim->n_failures(FailureMode::shear)));
+}
+
+TEST(Triaxial, ServoWallKeepsTheConfinementDuringAxialLoading) {
+  Parameters p = small_specimen();
+  p.test.type = TestKind::triaxial;
+  p.test.confining_pressure = 20e6;
+  p.test.lateral_boundary = LateralBoundary::servo_wall;
+  p.test.max_strain = 3e-3;
+  auto sim = make_bonded_simulation(packing(), p);
+  const TestResult r = run_laboratory_test(*sim, p);
+  EXPECT_GT(r.peak_deviator, 50e6);
+  const Wall& wall = sim->walls().back();
+  const double h = sim->walls()[1].point.z() - sim->walls()[0].point.z();
+  EXPECT_NEAR(wall.normal_force_sum / (2.0 * pi * wall.radius * h) / 20e6, 1.0, 0.05);
+  EXPECT_GT(wall.radius, 4e-3);  // the specimen dilates under the deviator
 }

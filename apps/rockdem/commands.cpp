@@ -4,6 +4,7 @@
 #include "dem/output.hpp"
 #include "dem/packing.hpp"
 #include "dem/laboratory_test.hpp"
+#include "dem/state_io.hpp"
 
 #include <nlohmann/json.hpp>
 #include <omp.h>
@@ -73,10 +74,13 @@ dem::Particles specimen(const dem::Parameters& p, const fs::path& out, json& pac
   return s;
 }
 
-// Progress on stderr, VTK frames in DIR/vtk, collected by DIR/rockdem.pvd.
+// Progress on stderr, VTK frames in DIR/vtk, collected by DIR/rockdem.pvd, and checkpoints in
+// DIR/checkpoint.bin every output.checkpoint_interval_steps.
 class RunObserver : public dem::TestObserver {
 public:
-  explicit RunObserver(fs::path out) : out_(std::move(out)), pvd_(out_ / "rockdem.pvd") {
+  RunObserver(fs::path out, std::int64_t checkpoint_interval, std::string fingerprint)
+      : out_(std::move(out)), pvd_(out_ / "rockdem.pvd"), checkpoint_interval_(checkpoint_interval),
+        fingerprint_(std::move(fingerprint)) {
     fs::create_directories(out_ / "vtk");
     tty_ = isatty(fileno(stderr));
     start_ = std::chrono::steady_clock::now();
@@ -105,6 +109,54 @@ public:
     pvd_.add(sim.time(), 1, std::string("vtk/") + name);
     ++frame_;
   }
+  void on_safe_point(const dem::LaboratoryTest& test) override {
+    const std::int64_t step = test.simulation().step_count();
+    if (checkpoint_interval_ <= 0 || step - last_checkpoint_ < checkpoint_interval_) return;
+    last_checkpoint_ = step;
+    // Written aside and renamed: a kill while writing leaves the previous checkpoint intact.
+    const fs::path tmp = out_ / "checkpoint.bin.tmp";
+    {
+      std::ofstream f(tmp, std::ios::binary);
+      dem::StateWriter w(f);
+      w.tag("rockdem checkpoint v1");
+      w.value(fingerprint_);
+      w.value(frame_);
+      w.value(static_cast<std::uint64_t>(pvd_.entries().size()));
+      for (const auto& e : pvd_.entries()) {
+        w.value(e.time);
+        w.value(e.part);
+        w.value(e.file);
+      }
+      test.save_state(w);
+      if (!f) throw std::runtime_error("cannot write checkpoint '" + tmp.string() + "'");
+    }
+    fs::rename(tmp, out_ / "checkpoint.bin");
+  }
+  // Restores the observer and the test from DIR/checkpoint.bin; false if there is none.
+  bool resume(dem::LaboratoryTest& test) {
+    const fs::path file = out_ / "checkpoint.bin";
+    if (!fs::exists(file)) return false;
+    std::ifstream f(file, std::ios::binary);
+    dem::StateReader r(f);
+    r.tag("rockdem checkpoint v1");
+    std::string fingerprint;
+    r.value(fingerprint);
+    if (fingerprint != fingerprint_)
+      throw std::runtime_error("checkpoint '" + file.string() + "' was written with other input parameters");
+    r.value(frame_);
+    std::uint64_t n = 0;
+    r.value(n);
+    std::vector<dem::PvdSeries::Entry> entries(n);
+    for (auto& e : entries) {
+      r.value(e.time);
+      r.value(e.part);
+      r.value(e.file);
+    }
+    pvd_.restore(std::move(entries));
+    test.load_state(r);
+    last_checkpoint_ = test.simulation().step_count();
+    return true;
+  }
   void on_finish(const dem::Simulation&, const dem::TestResult&) override {
     if (tty_) std::cerr << "\n";
   }
@@ -112,6 +164,8 @@ public:
 private:
   fs::path out_;
   dem::PvdSeries pvd_;
+  std::int64_t checkpoint_interval_ = 0, last_checkpoint_ = 0;
+  std::string fingerprint_;
   bool tty_ = false;
   std::chrono::steady_clock::time_point start_;
   double last_ = -1e9;
@@ -153,19 +207,56 @@ int pack(const CommonOptions& o) {
   return 0;
 }
 
-int run(const CommonOptions& o) {
-  const dem::Parameters p = dem::read_parameters(o.input, o.overrides);
+// A run keeps what it needs to resume in DIR: the input file as given (input.yaml), the overrides
+// (overrides.json) and the packing (packing.csv), so --resume rebuilds exactly the same parameters.
+int run(const CommonOptions& o_in) {
+  CommonOptions o = o_in;
+  const bool resume = !o.resume.empty();
+  if (resume) {
+    if (!o.input.empty() || !o.overrides.empty())
+      throw dem::InputError("--resume DIR takes its input from DIR; give no input file or --set with it");
+    o.out = o.resume;
+    const fs::path dir(o.out);
+    if (!fs::exists(dir / "input.yaml") || !fs::exists(dir / "overrides.json") || !fs::exists(dir / "packing.csv"))
+      throw dem::InputError("--resume '" + o.out + "': not a run directory (needs input.yaml, overrides.json, packing.csv)");
+    o.input = (dir / "input.yaml").string();
+    o.overrides = json::parse(std::ifstream(dir / "overrides.json")).get<std::vector<std::string>>();
+  }
+  dem::Parameters p = dem::read_parameters(o.input, o.overrides);
   set_threads(o.threads);
   const fs::path out(o.out);
   fs::create_directories(out);
   fs::remove(out / "summary.json");
   json packing_info;
-  dem::Particles s = specimen(p, out, packing_info);
+  dem::Particles s;
+  if (resume) {
+    const json old = json::parse(std::ifstream(out / "packing.json"));
+    packing_info = old.at("packing");
+    dem::Parameters from_file = p;
+    from_file.specimen.file = (out / "packing.csv").string();
+    s = dem::make_specimen(from_file, nullptr, log);
+  } else {
+    if (!o.input.empty() && fs::absolute(o.input) != fs::absolute(out / "input.yaml"))
+      fs::copy_file(o.input, out / "input.yaml", fs::copy_options::overwrite_existing);
+    else if (o.input.empty())
+      std::ofstream(out / "input.yaml") << "{}\n";
+    write_json(out / "overrides.json", json(o.overrides));
+    fs::remove(out / "checkpoint.bin");
+    s = specimen(p, out, packing_info);
+    write_json(out / "packing.json", {{"packing", packing_info}});
+  }
   auto sim = dem::make_bonded_simulation(std::move(s), p);
-  RunObserver observer(out);
+  RunObserver observer(out, p.output.checkpoint_interval, dem::parameters_as_json(p));
+  dem::LaboratoryTest test(*sim, p);
+  if (resume) {
+    if (observer.resume(test))
+      log("resuming from " + (out / "checkpoint.bin").string() + " at step " + std::to_string(sim->step_count()));
+    else
+      log("no checkpoint in " + out.string() + ": starting the test from its beginning");
+  }
   dem::TestResult r;
   try {
-    r = dem::run_laboratory_test(*sim, p, &observer);
+    r = test.run(&observer);
   } catch (const dem::InstabilityError& e) {
     dem::write_history_csv(out / "history.csv", {});
     quarantine(out, e.what());
@@ -217,6 +308,7 @@ int run(const CommonOptions& o) {
       {"parameters", json::parse(dem::parameters_as_json(p))},
   };
   write_json(out / "summary.json", j);
+  fs::remove(out / "checkpoint.bin");
   std::cout << std::setprecision(4) << test_name << ": ";
   if (p.test.type == dem::TestKind::hydrostatic)
     std::cout << "p " << r.confining_pressure * 1e-6 << " MPa, bulk modulus " << r.bulk_modulus * 1e-9 << " GPa; ";

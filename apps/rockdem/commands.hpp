@@ -11,6 +11,7 @@ struct CommonOptions {
   std::vector<std::string> overrides; // --set section.key=value
   std::string out = "rockdem-out";
   int threads = 0;                    // 0: all cores
+  std::string resume;                 // run --resume DIR: continue the run in DIR from its checkpoint
 };
 
 int pack(const CommonOptions& o);

@@ -1,6 +1,7 @@
 // rockdem: bonded-sphere DEM laboratory tests on rock (Wang & Tonon 2009).
 //   rockdem pack  [FILE] [--set k=v]... [--out DIR]   make a specimen and save DIR/packing.csv
 //   rockdem run   [FILE] [--set k=v]... [--out DIR]   run the test the input describes
+//   rockdem run   --resume DIR                       finish a killed run from its checkpoint
 //   rockdem bench [--threads N] [--out DIR]           engine speed on the default specimen
 #include "commands.hpp"
 
@@ -30,6 +31,8 @@ int main(int argc, char** argv) {
   add_common(pack, true);
   CLI::App* run = app.add_subcommand("run", "run the laboratory test the input describes");
   add_common(run, true);
+  run->add_option("--resume", o.resume,
+                  "continue the killed run in DIR from DIR/checkpoint.bin (its input is read from DIR)");
   CLI::App* bench = app.add_subcommand("bench", "particle-steps per second of the bonded default specimen");
   add_common(bench, true);
   bench->add_option("--steps", b.steps, "timed steps per thread count")->check(CLI::Range(10L, 100000000L));

@@ -204,6 +204,10 @@ const std::vector<Key>& keys() {
         "incremental loading: accept an increment when |top - bottom| / mean platen stress is below"));
     k.push_back(int_key("test.max_hold_steps", 1, 100000000, [](Parameters& p) -> int& { return p.test.max_hold_steps; },
         "incremental loading: accept an increment unbalanced after this many steps"));
+    k.push_back(choice_key<LateralBoundary>("test.lateral_boundary",
+        {{"membrane", LateralBoundary::membrane}, {"servo_wall", LateralBoundary::servo_wall}},
+        [](Parameters& p) -> LateralBoundary& { return p.test.lateral_boundary; },
+        "confinement by the membrane (Sec. 3.1) or a rigid cylinder servo-controlled to the pressure"));
     k.push_back(int_key("test.membrane_interval_steps", 1, 100000000, [](Parameters& p) -> int& { return p.test.membrane_interval; },
         "steps between re-identifications of the membrane boundary spheres (Sec. 3.1)"));
     k.push_back(choice_key<bool>("test.membrane_area", {{"initial", false}, {"current", true}},
@@ -223,6 +227,8 @@ const std::vector<Key>& keys() {
         "VTK snapshots over a test (0 = none)"));
     k.push_back(int_key("output.history_interval_steps", 1, 100000000, [](Parameters& p) -> int& { return p.output.history_interval; },
         "steps between history.csv rows"));
+    k.push_back(int_key("output.checkpoint_interval_steps", 0, 2000000000L, [](Parameters& p) -> std::int64_t& { return p.output.checkpoint_interval; },
+        "steps between checkpoints (DIR/checkpoint.bin, for --resume DIR; 0 = none)"));
     (void)inf;
     return k;
   }();

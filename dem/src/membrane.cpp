@@ -99,4 +99,22 @@ void Membrane::apply(Simulation& sim) {
   axial_torque_ = torque;
 }
 
+template <class IO, class M>
+void membrane_io(IO& io, M& m) {
+  io.tag("membrane");
+  io.value(m.pressure_);
+  io.value(m.steps_);
+  io.value(m.cell_size_);
+  io.values(m.boundary_);
+  io.value(m.area_used_);
+  io.value(m.sum_);
+  io.value(m.axial_torque_);
+  io.value(m.net_force_);
+  io.value(m.gained_);
+  io.value(m.lost_);
+}
+
+void Membrane::save_state(StateWriter& w) const { membrane_io(w, *this); }
+void Membrane::load_state(StateReader& r) { membrane_io(r, *this); }
+
 }  // namespace dem

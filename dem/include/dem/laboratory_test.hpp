@@ -8,6 +8,9 @@
 //   hydrostatic: the confinement stage alone, recording volumetric strain against pressure.
 //   tension:     spheres within the interaction range of the platens are glued to them
 //                (unbreakable, Section 4.4); the top platen is pulled up at strain_rate * H0.
+// Confinement is by the membrane (test.lateral_boundary: membrane) or by a rigid, frictionless
+// cylindrical wall whose radius is servo-controlled to the pressure (servo_wall), the conventional
+// alternative, so the two can be compared on one specimen.
 // Axial loading is either at constant platen velocity (test.loading: velocity), or as the paper
 // does it (incremental): the top platen jumps by an increment, then holds until the top and bottom
 // platen stresses differ by less than test.balance_tolerance; the increment grows by 1.5 (up to 5x
@@ -26,6 +29,7 @@
 
 #include <Eigen/Core>
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -72,19 +76,75 @@ struct TestResult {
   std::string stop_reason;
 };
 
+class LaboratoryTest;
+
 // Called by the protocol while it runs (output and progress live outside the engine).
 struct TestObserver {
   virtual ~TestObserver() = default;
   virtual void on_start(const Simulation&, const TestResult&) {}
   virtual void on_sample(const Simulation&, const HistoryRow&, double /*progress_fraction*/) {}
   virtual void on_frame(const Simulation&, double /*axial_strain*/) {}
+  // After every history sample that does not end the test: a consistent state to checkpoint.
+  virtual void on_safe_point(const LaboratoryTest&) {}
   virtual void on_finish(const Simulation&, const TestResult&) {}
 };
 
 // Bonds the packing (Section 2.1) and returns the engine ready for a test.
 std::unique_ptr<Simulation> make_bonded_simulation(Particles s, const Parameters& p);
 
-// Runs the test that p.test.type names.
+class Membrane;
+
+// One laboratory test on one simulation, resumable: run() goes from wherever the test is to its end,
+// and save_state / load_state carry the simulation, the lateral boundary and the protocol's own
+// progress through a checkpoint, so a resumed test finishes bit for bit as an uninterrupted one.
+class LaboratoryTest {
+public:
+  // Adds the platens and the lateral boundary (membrane or servo wall) to a bonded simulation.
+  LaboratoryTest(Simulation& sim, const Parameters& p);
+  ~LaboratoryTest();
+  TestResult run(TestObserver* observer = nullptr);
+  void save_state(StateWriter& w) const;
+  void load_state(StateReader& r);  // on a test constructed from the same input and packing
+  const Simulation& simulation() const { return sim_; }
+  bool resumed() const { return resumed_; }
+
+  // Where the protocol is (what a checkpoint needs beyond the simulation).
+  struct Progress {
+    int stage = 0;                 // 0 confinement, 1 axial loading, 2 done
+    std::int64_t k = 0;            // steps done in the confinement stage
+    int balanced_checks = 0;
+    std::int64_t step0 = 0, axial0 = 0;
+    double h0 = 0.0;               // m, height at the start of the stage
+    double next_frame = 0.0, peak = 0.0, strain_at_peak = 0.0, love_at_peak = 0.0;
+    double increment = 0.0;        // m, incremental loading
+    std::int64_t bonds0 = 0, failures0 = 0;
+    std::vector<StressStrainPoint> curve;
+    std::vector<std::int32_t> fixed_boundary;
+  };
+
+private:
+  void confine(TestObserver* observer);
+  void begin_axial();
+  void load_axially(TestObserver* observer);
+  void servo_lateral_wall(double pressure);
+  double lateral_wall_stress() const;  // Pa, normal load on the servo wall over its area
+  void finish();
+  const std::vector<std::int32_t>& lateral_boundary() const;
+
+  Simulation& sim_;
+  Parameters p_;
+  std::size_t bottom_ = 0, top_ = 0, lateral_wall_ = 0;
+  bool has_lateral_wall_ = false;
+  double radius_ = 0.0, area0_ = 0.0, lateral_area0_ = 0.0, mean_radius_ = 0.0;
+  std::shared_ptr<Membrane> membrane_;
+  TestResult result_;
+  Progress progress_;
+  double wall_s_before_ = 0.0;  // wall time of the run before a resume
+  std::chrono::steady_clock::time_point run_start_ = std::chrono::steady_clock::now();
+  bool resumed_ = false;
+};
+
+// Runs the test that p.test.type names from the start.
 TestResult run_laboratory_test(Simulation& sim, const Parameters& p, TestObserver* observer = nullptr);
 
 // Average (Love-Weber) stress tensor, tension positive, of the contacts whose spheres both satisfy

@@ -39,7 +39,12 @@ public:
   std::int64_t lost() const { return lost_; }
   bool uses_current_area() const { return current_area_; }
 
+  void save_state(StateWriter& w) const;  // checkpoints (dem/state_io.hpp)
+  void load_state(StateReader& r);
+
 private:
+  template <class IO, class M>
+  friend void membrane_io(IO& io, M& m);
   void identify(const Particles& s);
 
   double pressure_;

@@ -21,16 +21,21 @@ void write_contacts_vtu(const std::filesystem::path& path, const Simulation& sim
 // A .pvd collection rewritten after every frame, so it is valid even if the run is killed.
 class PvdSeries {
 public:
-  explicit PvdSeries(std::filesystem::path path) : path_(std::move(path)) {}
-  void add(double time, int part, const std::string& file);
-  void write() const;
-
-private:
   struct Entry {
     double time;
     int part;
     std::string file;
   };
+  explicit PvdSeries(std::filesystem::path path) : path_(std::move(path)) {}
+  void add(double time, int part, const std::string& file);
+  void write() const;
+  const std::vector<Entry>& entries() const { return entries_; }
+  void restore(std::vector<Entry> e) {  // a resumed run continues the series
+    entries_ = std::move(e);
+    write();
+  }
+
+private:
   std::filesystem::path path_;
   std::vector<Entry> entries_;
 };

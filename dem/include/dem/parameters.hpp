@@ -20,6 +20,9 @@ enum class PlatenKind { rigid, fem };
 // Axial loading (Section 3.2): displacement increments each held until the platens balance (the
 // paper), or a constant platen velocity (faster; for comparison).
 enum class LoadingMode { incremental, velocity };
+// Confinement of triaxial and hydrostatic tests: the paper's membrane (Sec. 3.1, Eq. 6), or the
+// conventional rigid cylindrical wall whose radius is servo-controlled to the confining pressure.
+enum class LateralBoundary { membrane, servo_wall };
 
 // Where contacts that form after packing put their equilibrium distance (Section 2.1). The paper
 // uses the interaction range, lambda (Ra + Rb); sum_of_radii makes late contacts start at touch.
@@ -71,6 +74,7 @@ struct TestParameters {
   double strain_increment = 2e-5;    // incremental loading: first axial strain increment
   double balance_tolerance = 0.01;   // |top - bottom| / mean platen stress that accepts an increment
   int max_hold_steps = 20000;        // an increment is accepted unbalanced after this many steps
+  LateralBoundary lateral_boundary = LateralBoundary::membrane;
   int membrane_interval = 100;       // steps between re-identifications of the membrane spheres
   bool membrane_current_area = false; // Eq. 6 with the current (bulged) lateral area, not the initial
 };
@@ -85,6 +89,7 @@ struct PlatenParameters {
 struct OutputParameters {
   int vtk_frames = 20;            // number of VTK snapshots over a test (0 = none)
   int history_interval = 100;     // steps between history rows
+  std::int64_t checkpoint_interval = 20000;  // steps between checkpoints of `rockdem run` (0 = none)
 };
 
 struct Parameters {

@@ -1,0 +1,45 @@
+# Kills `rockdem run` part-way (after its first checkpoints), resumes it with --resume DIR, and
+# checks that it finishes with the same summary numbers and the same history and crack log as an
+# uninterrupted run. Whenever the kill lands (before the first checkpoint, between checkpoints, or
+# after the end), the resumed run must agree.
+set(args run --set specimen.particles=300 --set specimen.diameter_mm=8 --set specimen.height_mm=16
+    --set specimen.porosity=0.44 --set specimen.max_overlap_ratio=0.08 --set output.vtk_frames=4
+    --set output.checkpoint_interval_steps=3000)
+file(REMOVE_RECURSE ${OUT}/full ${OUT}/killed)
+execute_process(COMMAND ${ROCKDEM} ${args} --threads 1 --out ${OUT}/full RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "uninterrupted run failed (${rc}): ${err}")
+endif()
+execute_process(COMMAND ${ROCKDEM} ${args} --threads 1 --out ${OUT}/killed TIMEOUT ${KILL_AFTER_S}
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(EXISTS ${OUT}/killed/summary.json)
+  message(STATUS "the run finished before the kill (${rc}); resuming it must still agree")
+elseif(NOT EXISTS ${OUT}/killed/checkpoint.bin)
+  message(STATUS "killed before the first checkpoint (${rc})")
+endif()
+execute_process(COMMAND ${ROCKDEM} run --resume ${OUT}/killed --threads 2 RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "resumed run failed (${rc}): ${err}")
+endif()
+if(NOT err MATCHES "resuming from")
+  message(WARNING "the resumed run did not start from a checkpoint: ${err}")
+endif()
+file(READ ${OUT}/full/summary.json a)
+file(READ ${OUT}/killed/summary.json b)
+foreach(key E_GPa E_secant_GPa nu peak_axial_stress_MPa strain_at_peak n_tensile_failures n_shear_failures
+            n_bonds_final steps stop_reason crack_initiation_stress_MPa)
+  string(JSON va GET "${a}" ${key})
+  string(JSON vb GET "${b}" ${key})
+  if(NOT va STREQUAL vb)
+    message(FATAL_ERROR "${key}: uninterrupted ${va}, resumed ${vb}")
+  endif()
+endforeach()
+foreach(f history.csv cracks.csv)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/full/${f} ${OUT}/killed/${f} RESULT_VARIABLE diff)
+  if(NOT diff EQUAL 0)
+    message(FATAL_ERROR "${f} differs between the uninterrupted and the resumed run")
+  endif()
+endforeach()
+if(EXISTS ${OUT}/killed/checkpoint.bin)
+  message(FATAL_ERROR "a finished run left its checkpoint behind")
+endif()

@@ -1,0 +1,121 @@
+// Checkpoints: a test stopped at a safe point, saved, loaded into a fresh simulation built from the
+// same input and packing, and finished, ends exactly (bit for bit) where the uninterrupted test ends.
+#include "dem/laboratory_test.hpp"
+#include "dem/packing.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+using namespace dem;
+
+namespace {
+
+Parameters small_specimen() {
+  Parameters p;
+  p.specimen.particles = 300;
+  p.specimen.diameter = 8e-3;
+  p.specimen.height = 16e-3;
+  p.specimen.porosity = 0.44;
+  p.specimen.max_overlap_ratio = 0.08;
+  p.output.history_interval = 20;
+  return p;
+}
+
+const Particles& packing() {
+  static const Particles s = random_packing(small_specimen());
+  return s;
+}
+
+struct Killed {};
+
+// Saves the state at the first safe point at or after `at_step`, then "kills" the run.
+struct KillAt : TestObserver {
+  explicit KillAt(std::int64_t step) : at(step) {}
+  void on_safe_point(const LaboratoryTest& t) override {
+    if (t.simulation().step_count() < at) return;
+    StateWriter w(saved);
+    t.save_state(w);
+    throw Killed{};
+  }
+  std::int64_t at;
+  std::stringstream saved;
+};
+
+void expect_same(const TestResult& a, const TestResult& b) {
+  ASSERT_EQ(a.history.size(), b.history.size());
+  for (std::size_t i = 0; i < a.history.size(); ++i) {
+    EXPECT_EQ(a.history[i].step, b.history[i].step);
+    EXPECT_EQ(a.history[i].stress_top, b.history[i].stress_top) << "row " << i;
+    EXPECT_EQ(a.history[i].lateral_strain, b.history[i].lateral_strain) << "row " << i;
+    EXPECT_EQ(a.history[i].n_tensile, b.history[i].n_tensile) << "row " << i;
+  }
+  EXPECT_EQ(a.macro.E_tangent, b.macro.E_tangent);
+  EXPECT_EQ(a.macro.nu, b.macro.nu);
+  EXPECT_EQ(a.macro.peak_stress, b.macro.peak_stress);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.n_bonds_final, b.n_bonds_final);
+  EXPECT_EQ(a.stop_reason, b.stop_reason);
+  EXPECT_EQ(a.membrane_gained, b.membrane_gained);
+  EXPECT_EQ(a.increments, b.increments);
+}
+
+void resume_equals_uninterrupted(const Parameters& p, std::int64_t kill_step) {
+  auto sim_a = make_bonded_simulation(packing(), p);
+  const TestResult uninterrupted = run_laboratory_test(*sim_a, p);
+  ASSERT_GT(uninterrupted.steps, kill_step) << "the kill must fall inside the test";
+
+  KillAt kill(kill_step);
+  {
+    auto sim_b = make_bonded_simulation(packing(), p);
+    LaboratoryTest test(*sim_b, p);
+    EXPECT_THROW(test.run(&kill), Killed);
+  }
+  auto sim_c = make_bonded_simulation(packing(), p);
+  LaboratoryTest resumed(*sim_c, p);
+  StateReader r(kill.saved);
+  resumed.load_state(r);
+  EXPECT_GE(sim_c->step_count(), kill_step);
+  const TestResult finished = resumed.run();
+  expect_same(uninterrupted, finished);
+  EXPECT_EQ(sim_a->failures().size(), sim_c->failures().size());
+  EXPECT_EQ(sim_a->particles().position, sim_c->particles().position);
+}
+
+}  // namespace
+
+TEST(Checkpoint, UniaxialResumedAfterDamageEqualsUninterrupted) {
+  resume_equals_uninterrupted(small_specimen(), 45000);  // past crack initiation
+}
+
+TEST(Checkpoint, IncrementalLoadingResumeEqualsUninterrupted) {
+  Parameters p = small_specimen();
+  p.test.loading = LoadingMode::incremental;
+  p.test.max_strain = 1.5e-3;
+  resume_equals_uninterrupted(p, 8000);
+}
+
+TEST(Checkpoint, TriaxialWithMembraneResumedDuringConfinementEqualsUninterrupted) {
+  Parameters p = small_specimen();
+  p.test.type = TestKind::triaxial;
+  p.test.confining_pressure = 5e6;
+  p.test.max_strain = 1e-3;
+  resume_equals_uninterrupted(p, 1500);
+}
+
+TEST(Checkpoint, ACheckpointOfAnotherLateralBoundaryIsRefused) {
+  Parameters p = small_specimen();
+  p.test.type = TestKind::hydrostatic;
+  p.test.confining_pressure = 5e6;
+  KillAt kill(500);
+  {
+    auto sim = make_bonded_simulation(packing(), p);
+    LaboratoryTest test(*sim, p);
+    EXPECT_THROW(test.run(&kill), Killed);
+  }
+  p.test.lateral_boundary = LateralBoundary::servo_wall;
+  auto sim = make_bonded_simulation(packing(), p);
+  LaboratoryTest other(*sim, p);
+  StateReader r(kill.saved);
+  EXPECT_THROW(other.load_state(r), std::runtime_error);
+}

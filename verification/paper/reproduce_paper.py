@@ -1,0 +1,173 @@
+#!/usr/bin/env python3
+"""Reproduce Wang & Tonon (2009), Table 1 and Figs 11, 12, 16, with the seed's micro parameters.
+
+For each packing (a seed of the radius-expansion packing, Section 2.1) it runs, with `rockdem`:
+  - a uniaxial test (E, nu, q_u, crack counts against strain: Fig 16),
+  - triaxial tests at the confinements of a 6-point envelope (Fig 11, 12; the envelope includes
+    the uniaxial point), the confinements of the measured Lac du Bonnet curves (data/, Martin 1997),
+  - a direct tension test (Section 4.4: sigma_t),
+and writes the table with the packing-to-packing scatter beside the paper's values.
+
+    verification/paper/reproduce_paper.py [--quick] [--threads N] [--work DIR] [--out DIR]
+
+--quick: 2 packings, confinements 0/10/30 MPa (a check that the pipeline works, ~10 min).
+Default: 5 packings, 0/4/10/15/20/30 MPa (about an hour on 2 cores).
+Only the Python standard library is used. Every run's summary.json stays in --work.
+"""
+import argparse
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+PAPER = {  # Table 1 of the paper: its DEM results, and the laboratory values
+    "E_GPa": {"dem": 71.0, "lab": 69.0},
+    "nu": {"dem": 0.25, "lab": 0.26},
+    "q_u_MPa": {"dem": 220.0, "lab": 216.0},
+    "sigma_t_MPa": {"dem": 19.1, "lab": 9.3},  # lab: Brazilian; DEM: direct tension
+    "phi_deg": {"dem": 58.0, "lab": 59.0},
+    "c_MPa": {"dem": 32.6, "lab": 30.0},
+}
+MICRO = ["--set", "contact.E_c_GPa=104.7", "--set", "contact.ks_kn=0.085", "--set", "contact.cohesion_MPa=429",
+         "--set", "contact.friction_deg=68", "--set", "contact.tensile_MPa=34.2"]
+
+
+def rockdem_binary():
+    here = os.path.dirname(os.path.abspath(__file__))
+    return os.path.join(here, "..", "..", "build", "bin", "rockdem")
+
+
+def run(cmd, log):
+    t0 = time.time()
+    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if proc.returncode != 0:
+        sys.exit("failed: " + " ".join(cmd) + "\n" + proc.stderr[-2000:])
+    log.write(" ".join(cmd) + f"  # {time.time() - t0:.1f} s\n")
+    log.flush()
+
+
+def mohr_coulomb(points):
+    """Least-squares sigma_1 = q + k sigma_3; phi = asin((k-1)/(k+1)), c = q (1 - sin phi) / (2 cos phi)."""
+    n = len(points)
+    mx = sum(p for p, _ in points) / n
+    my = sum(s for _, s in points) / n
+    sxx = sum((p - mx) ** 2 for p, _ in points)
+    k = sum((p - mx) * (s - my) for p, s in points) / sxx
+    q = my - k * mx
+    phi = math.asin((k - 1) / (k + 1))
+    c = q * (1 - math.sin(phi)) / (2 * math.cos(phi))
+    return {"k": k, "q_MPa": q, "phi_deg": math.degrees(phi), "c_MPa": c}
+
+
+def mean_sd(values):
+    return (statistics.mean(values), statistics.stdev(values) if len(values) > 1 else 0.0)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--work", default="paper-work")
+    here = os.path.dirname(os.path.abspath(__file__))
+    ap.add_argument("--out", default=os.path.join(here, "..", "results"))
+    ap.add_argument("--rockdem", default=rockdem_binary())
+    a = ap.parse_args()
+    seeds = [1, 2] if a.quick else [1, 2, 3, 4, 5]
+    pressures = [10, 30] if a.quick else [4, 10, 15, 20, 30]
+    threads = ["--threads", str(a.threads)] if a.threads > 0 else []
+    os.makedirs(a.work, exist_ok=True)
+    os.makedirs(a.out, exist_ok=True)
+    log = open(os.path.join(a.work, "commands.log"), "a")
+    t_start = time.time()
+    rows = []
+    for seed in seeds:
+        pack_dir = os.path.join(a.work, f"seed{seed}", "packing")
+        if not os.path.exists(os.path.join(pack_dir, "packing.csv")):
+            run([a.rockdem, "pack", "--set", f"specimen.seed={seed}", "--out", pack_dir] + threads, log)
+        packing = ["--set", "specimen.file=" + os.path.join(pack_dir, "packing.csv")]
+        tests = [("uniaxial", ["--set", "test.type=uniaxial"])]
+        tests += [(f"triaxial_{p}", ["--set", "test.type=triaxial", "--set", f"test.confining_MPa={p}",
+                                     "--set", "test.max_strain=0.015"]) for p in pressures]
+        tests += [("tension", ["--set", "test.type=tension", "--set", "test.max_strain=0.002"])]
+        result = {"seed": seed}
+        for name, extra in tests:
+            d = os.path.join(a.work, f"seed{seed}", name)
+            if not os.path.exists(os.path.join(d, "summary.json")):
+                run([a.rockdem, "run"] + MICRO + packing + extra + ["--set", "output.vtk_frames=0", "--out", d] + threads, log)
+            result[name] = json.load(open(os.path.join(d, "summary.json")))
+            print(f"seed {seed} {name}: done ({time.time() - t_start:.0f} s)", file=sys.stderr)
+        rows.append(result)
+
+    per_seed = []
+    for r in rows:
+        u, t = r["uniaxial"], r["tension"]
+        env = [(0.0, u["peak_axial_stress_MPa"])] + [(p, r[f"triaxial_{p}"]["peak_axial_stress_MPa"]) for p in pressures]
+        per_seed.append({
+            "seed": r["seed"], "E_GPa": u["E_GPa"], "E_secant_GPa": u["E_secant_GPa"], "nu": u["nu"],
+            "q_u_MPa": u["peak_axial_stress_MPa"], "strain_at_peak": u["strain_at_peak"],
+            "crack_initiation_MPa": u["crack_initiation_stress_MPa"],
+            "n_tensile_uniaxial": u["n_tensile_failures"], "n_shear_uniaxial": u["n_shear_failures"],
+            "sigma_t_MPa": t["tensile_strength_MPa"], "envelope": env, "mohr_coulomb": mohr_coulomb(env),
+            "porosity": r["uniaxial"]["packing"].get("porosity") if isinstance(r["uniaxial"]["packing"], dict) else None,
+            "wall_s": sum(r[k]["wall_s"] for k in r if k != "seed"),
+        })
+    summary = {}
+    for key in ["E_GPa", "nu", "q_u_MPa", "sigma_t_MPa"]:
+        summary[key] = mean_sd([s[key] for s in per_seed])
+    summary["phi_deg"] = mean_sd([s["mohr_coulomb"]["phi_deg"] for s in per_seed])
+    summary["c_MPa"] = mean_sd([s["mohr_coulomb"]["c_MPa"] for s in per_seed])
+    envelope_mean = [(p, mean_sd([dict(s["envelope"])[p] for s in per_seed])) for p, _ in per_seed[0]["envelope"]]
+
+    cmd = "verification/paper/reproduce_paper.py" + (" --quick" if a.quick else "")
+    report = {"command": cmd, "seeds": seeds, "confining_MPa": [0] + pressures, "per_seed": per_seed,
+              "mean_sd": summary, "envelope_mean_sd": envelope_mean, "paper": PAPER,
+              "wall_s": time.time() - t_start}
+    stem = "paper_reproduction" + ("_quick" if a.quick else "")
+    with open(os.path.join(a.out, stem + ".json"), "w") as f:
+        json.dump(report, f, indent=2)
+    names = {"E_GPa": "E (GPa)", "nu": "nu", "q_u_MPa": "q_u (MPa)", "sigma_t_MPa": "sigma_t (MPa)",
+             "phi_deg": "phi (deg, envelope fit)", "c_MPa": "c (MPa, envelope fit)"}
+    with open(os.path.join(a.out, stem + ".md"), "w") as f:
+        f.write(f"# Reproduction of Wang & Tonon (2009), Table 1 and Fig 11\n\nMade by `{cmd}` "
+                f"({len(seeds)} packings, seeds {seeds}; {report['wall_s'] / 60:.0f} min).\n"
+                "Micro parameters of the paper: E_c 104.7 GPa, K_s/K_n 0.085, c 429 MPa, phi 68 deg, T 34.2 MPa, "
+                "lambda 1.3, 2500 spheres in 16 x 32 mm. Rigid frictionless platens, membrane confinement, "
+                "constant platen velocity (test.strain_rate_per_s default).\n\n")
+        f.write("| property | this code, mean +- sd | paper DEM | laboratory |\n|---|---|---|---|\n")
+        for k, label in names.items():
+            m, sd = summary[k]
+            f.write(f"| {label} | {m:.3g} +- {sd:.2g} | {PAPER[k]['dem']} | {PAPER[k]['lab']} |\n")
+        f.write("\n## Strength envelope (Fig 11): peak sigma_1 (MPa) against confinement\n\n| p (MPa) | mean | sd | per packing |\n|---|---|---|---|\n")
+        for p, (m, sd) in envelope_mean:
+            vals = ", ".join(f"{dict(s['envelope'])[p]:.1f}" for s in per_seed)
+            f.write(f"| {p:g} | {m:.1f} | {sd:.1f} | {vals} |\n")
+        f.write("\n## Per packing\n\n| seed | E (GPa) | E_sec (GPa) | nu | q_u (MPa) | strain at peak | crack init. (MPa) | tensile / shear failures (uniaxial) | sigma_t (MPa) | phi (deg) | c (MPa) |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
+        for s in per_seed:
+            mc = s["mohr_coulomb"]
+            f.write(f"| {s['seed']} | {s['E_GPa']:.1f} | {s['E_secant_GPa']:.1f} | {s['nu']:.3f} | {s['q_u_MPa']:.1f} | "
+                    f"{s['strain_at_peak']:.2e} | {s['crack_initiation_MPa']:.1f} | {s['n_tensile_uniaxial']} / {s['n_shear_uniaxial']} | "
+                    f"{s['sigma_t_MPa']:.1f} | {mc['phi_deg']:.1f} | {mc['c_MPa']:.1f} |\n")
+    # Fig 12 and Fig 16: curves and crack counts of the first packing, for plotting.
+    first = seeds[0]
+    with open(os.path.join(a.out, stem + "_curves_seed%d.csv" % first), "w") as f:
+        f.write("test,axial_strain,deviator_MPa,lateral_strain,n_tensile_failures,n_shear_failures\n")
+        for name in ["uniaxial"] + [f"triaxial_{p}" for p in pressures]:
+            hist = os.path.join(a.work, f"seed{first}", name, "history.csv")
+            with open(hist) as h:
+                head = h.readline().strip().split(",")
+                ix = {k: i for i, k in enumerate(head)}
+                for line in h:
+                    v = line.strip().split(",")
+                    if v[ix["stage"]] != "1":
+                        continue
+                    dev = 0.5 * (float(v[ix["axial_stress_top_MPa"]]) + float(v[ix["axial_stress_bottom_MPa"]])) - float(v[ix["confining_MPa"]])
+                    f.write(f"{name},{v[ix['axial_strain']]},{dev:.4f},{v[ix['lateral_strain']]},"
+                            f"{v[ix['n_tensile_failures']]},{v[ix['n_shear_failures']]}\n")
+    print(open(os.path.join(a.out, stem + ".md")).read())
+
+
+if __name__ == "__main__":
+    main()
