@@ -43,6 +43,7 @@ find_package(GTest REQUIRED)
 enable_testing()
 
 add_subdirectory(dem)
+add_subdirectory(fem)
 add_subdirectory(verification)
 add_subdirectory(apps)
 add_subdirectory(tests)

@@ -50,3 +50,8 @@ add_test(NAME cli_resume_after_kill
 set_tests_properties(cli_resume_after_kill PROPERTIES LABELS integration)
 add_test(NAME cli_resume_not_a_run_dir COMMAND ${rockdem_exe} run --resume ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(cli_resume_not_a_run_dir PROPERTIES PASS_REGULAR_EXPRESSION "rockdem: --resume .*not a run directory")
+
+# The deal.II elasticity (fem/) against closed forms and its convergence order.
+add_executable(fem_tests test_fem_elastic.cpp)
+target_link_libraries(fem_tests PRIVATE fem GTest::gtest_main)
+gtest_discover_tests(fem_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${test_env}")
