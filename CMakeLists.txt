@@ -44,6 +44,7 @@ enable_testing()
 
 add_subdirectory(dem)
 add_subdirectory(fem)
+add_subdirectory(coupling)
 add_subdirectory(verification)
 add_subdirectory(apps)
 add_subdirectory(tests)

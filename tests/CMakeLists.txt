@@ -55,3 +55,8 @@ set_tests_properties(cli_resume_not_a_run_dir PROPERTIES PASS_REGULAR_EXPRESSION
 add_executable(fem_tests test_fem_elastic.cpp)
 target_link_libraries(fem_tests PRIVATE fem GTest::gtest_main)
 gtest_discover_tests(fem_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${test_env}")
+
+# Deformable FEM platens coupled to the DEM specimen (coupling/).
+add_executable(coupling_tests test_fem_platen.cpp)
+target_link_libraries(coupling_tests PRIVATE coupling GTest::gtest_main)
+gtest_discover_tests(coupling_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration ENVIRONMENT "${test_env}")

@@ -5,6 +5,7 @@
 #include "dem/packing.hpp"
 #include "dem/laboratory_test.hpp"
 #include "dem/state_io.hpp"
+#include "coupling/fem_platen.hpp"
 
 #include <nlohmann/json.hpp>
 #include <omp.h>
@@ -78,9 +79,10 @@ dem::Particles specimen(const dem::Parameters& p, const fs::path& out, json& pac
 // DIR/checkpoint.bin every output.checkpoint_interval_steps.
 class RunObserver : public dem::TestObserver {
 public:
-  RunObserver(fs::path out, std::int64_t checkpoint_interval, std::string fingerprint)
+  RunObserver(fs::path out, std::int64_t checkpoint_interval, std::string fingerprint,
+              const std::vector<std::shared_ptr<coupling::FemPlatenHook>>* platens)
       : out_(std::move(out)), pvd_(out_ / "rockdem.pvd"), checkpoint_interval_(checkpoint_interval),
-        fingerprint_(std::move(fingerprint)) {
+        fingerprint_(std::move(fingerprint)), platens_(platens) {
     fs::create_directories(out_ / "vtk");
     tty_ = isatty(fileno(stderr));
     start_ = std::chrono::steady_clock::now();
@@ -107,6 +109,12 @@ public:
     std::snprintf(name, sizeof name, "contacts_%05d.vtu", frame_);
     dem::write_contacts_vtu(out_ / "vtk" / name, sim);
     pvd_.add(sim.time(), 1, std::string("vtk/") + name);
+    // FEM platens: displacement (ram translation included) and stress, parts 2 and 3.
+    for (std::size_t k = 0; platens_ && k < platens_->size(); ++k) {
+      std::snprintf(name, sizeof name, "platen%zu_%05d.vtu", k, frame_);
+      (*platens_)[k]->write_vtu((out_ / "vtk" / name).string(), sim);
+      pvd_.add(sim.time(), static_cast<int>(2 + k), std::string("vtk/") + name);
+    }
     ++frame_;
   }
   void on_safe_point(const dem::LaboratoryTest& test) override {
@@ -166,11 +174,34 @@ private:
   dem::PvdSeries pvd_;
   std::int64_t checkpoint_interval_ = 0, last_checkpoint_ = 0;
   std::string fingerprint_;
+  const std::vector<std::shared_ptr<coupling::FemPlatenHook>>* platens_ = nullptr;
   bool tty_ = false;
   std::chrono::steady_clock::time_point start_;
   double last_ = -1e9;
   int frame_ = 0;
 };
+
+json platens_json(const dem::Parameters& p, const std::vector<std::shared_ptr<coupling::FemPlatenHook>>& hooks) {
+  json j = {{"type", p.platens.type == dem::PlatenKind::fem ? "fem" : "rigid"}, {"friction", p.platens.friction}};
+  if (hooks.empty()) return j;
+  double setup = 0.0, update = 0.0, balance = 0.0;
+  for (const auto& h : hooks) {
+    setup += h->setup_s();
+    update += h->update_s();
+    const Eigen::Vector3d f = h->sphere_force_sum();
+    if (f.norm() > 0.0) balance = std::max(balance, (f + h->ram_reaction()).norm() / f.norm());
+  }
+  j["E_GPa"] = p.platens.E * 1e-9;
+  j["nu"] = p.platens.nu;
+  j["element_degree"] = p.platens.element_degree;
+  j["n_dofs"] = hooks[0]->compliance().n_dofs();
+  j["n_contact_face_dofs"] = hooks[0]->compliance().n_face_dofs();
+  j["relaxation"] = hooks[0]->relaxation();
+  j["setup_s"] = setup;
+  j["coupling_update_s"] = update;
+  j["ram_balance_relative"] = balance;
+  return j;
+}
 
 // A failed run must not look like a result: its files move to DIR/failed_run with the reason.
 void quarantine(const fs::path& out, const std::string& reason) {
@@ -246,7 +277,9 @@ int run(const CommonOptions& o_in) {
     write_json(out / "packing.json", {{"packing", packing_info}});
   }
   auto sim = dem::make_bonded_simulation(std::move(s), p);
-  RunObserver observer(out, p.output.checkpoint_interval, dem::parameters_as_json(p));
+  std::vector<std::shared_ptr<coupling::FemPlatenHook>> platens;
+  coupling::register_fem_platens(&platens);
+  RunObserver observer(out, p.output.checkpoint_interval, dem::parameters_as_json(p), &platens);
   dem::LaboratoryTest test(*sim, p);
   if (resume) {
     if (observer.resume(test))
@@ -282,6 +315,11 @@ int run(const CommonOptions& o_in) {
                     {"lost", r.membrane_lost},
                     {"reidentify_interval_steps", p.test.membrane_interval}}},
       {"confinement_steps", r.confinement_steps},
+      {"lateral_boundary", p.test.lateral_boundary == dem::LateralBoundary::membrane ? "membrane" : "servo_wall"},
+      {"loading", p.test.loading == dem::LoadingMode::velocity ? "velocity" : "incremental"},
+      {"increments", r.increments},
+      {"unbalanced_increments", r.unbalanced_increments},
+      {"platens", platens_json(p, platens)},
       {"E_GPa", m.E_tangent * 1e-9},
       {"E_secant_GPa", m.E_secant * 1e-9},
       {"nu", m.nu},

@@ -215,13 +215,23 @@ const std::vector<Key>& keys() {
         "A_b of Eq. 6: the initial lateral area (paper) or the current, bulged one"));
     // platens
     k.push_back(choice_key<PlatenKind>("platens.type", {{"rigid", PlatenKind::rigid}, {"fem", PlatenKind::fem}},
-        [](Parameters& p) -> PlatenKind& { return p.platens.type; }, "rigid walls or deformable FEM platens", {"fem"}));
+        [](Parameters& p) -> PlatenKind& { return p.platens.type; }, "rigid walls or deformable FEM (steel) platens"));
     k.push_back(real_key("platens.friction", 0, 10, false, 1.0, [](Parameters& p) -> double& { return p.platens.friction; },
         "Coulomb friction coefficient of the platen-sphere contact"));
     k.push_back(real_key("platens.E_GPa", 0, 1e4, true, 1e9, [](Parameters& p) -> double& { return p.platens.E; },
         "FEM platen Young's modulus"));
     k.push_back(real_key("platens.nu", -1, 0.5, true, 1.0, [](Parameters& p) -> double& { return p.platens.nu; },
         "FEM platen Poisson's ratio"));
+    k.push_back(real_key("platens.diameter_mm", 0, 1e4, false, 1e-3, [](Parameters& p) -> double& { return p.platens.diameter; },
+        "FEM platen diameter (0: the specimen's; at least the specimen's)"));
+    k.push_back(real_key("platens.thickness_mm", 0, 1e4, true, 1e-3, [](Parameters& p) -> double& { return p.platens.thickness; },
+        "FEM platen thickness"));
+    k.push_back(int_key("platens.element_degree", 1, 2, [](Parameters& p) -> int& { return p.platens.element_degree; },
+        "FEM platen elements: 1 (Q1) or 2 (Q2)"));
+    k.push_back(int_key("platens.refinements", 0, 5, [](Parameters& p) -> int& { return p.platens.refinements; },
+        "FEM platen mesh: global refinements of the coarse cylinder"));
+    k.push_back(int_key("platens.update_interval_steps", 1, 100000, [](Parameters& p) -> int& { return p.platens.update_interval; },
+        "steps between updates of the FEM platen surface from the sphere forces"));
     // output
     k.push_back(int_key("output.vtk_frames", 0, 100000, [](Parameters& p) -> int& { return p.output.vtk_frames; },
         "VTK snapshots over a test (0 = none)"));
@@ -305,6 +315,10 @@ Parameters read_parameters(const std::string& path, const std::vector<std::strin
   if (p.specimen.packing == PackingKind::random && p.specimen.file.empty() && p.specimen.particles < 10)
     throw InputError("input key 'specimen.particles' = '" + std::to_string(p.specimen.particles) +
                      "': a random packing needs at least 10 spheres");
+  if (p.platens.diameter != 0.0 && p.platens.diameter < p.specimen.diameter)
+    throw InputError("input key 'platens.diameter_mm' = '" + std::to_string(p.platens.diameter * 1e3) +
+                     "': a platen must be at least as wide as the specimen (specimen.diameter_mm = " +
+                     std::to_string(p.specimen.diameter * 1e3) + "), or 0 for the same");
   return p;
 }
 

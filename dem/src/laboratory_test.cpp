@@ -30,6 +30,11 @@ Eigen::Matrix3d average_stress(const Simulation& sim, const std::vector<char>& i
 
 namespace {
 
+DeformablePlatenFactory& deformable_platen_factory() {
+  static DeformablePlatenFactory f;
+  return f;
+}
+
 double gap_between(const Simulation& sim, std::size_t top, std::size_t bottom) {
   return sim.walls()[top].point.z() - sim.walls()[bottom].point.z();
 }
@@ -111,6 +116,14 @@ LaboratoryTest::LaboratoryTest(Simulation& sim, const Parameters& p) : sim_(sim)
   }
   bottom_ = sim.add_wall(std::move(bottom));
   top_ = sim.add_wall(std::move(top));
+  if (p.platens.type == PlatenKind::fem) {
+    if (!deformable_platen_factory())
+      throw std::runtime_error("platens.type: fem needs the FEM coupling, which this program does not link");
+    for (const std::size_t w : {bottom_, top_}) {
+      platen_hooks_.push_back(deformable_platen_factory()(sim, w, p));
+      sim.add_hook(platen_hooks_.back());
+    }
+  }
   lateral_area0_ = 2.0 * pi * radius_ * (z_hi - z_lo);  // A_b: initial lateral area
   if (confined && p.test.lateral_boundary == LateralBoundary::membrane) {
     membrane_ = std::make_shared<Membrane>(0.0, lateral_area0_, p.test.membrane_interval, p.test.membrane_current_area);
@@ -399,6 +412,8 @@ void LaboratoryTest::load_state(StateReader& r) {
   wall_s_before_ = result_.wall_s;
   resumed_ = true;
 }
+
+void register_deformable_platens(DeformablePlatenFactory factory) { deformable_platen_factory() = std::move(factory); }
 
 TestResult run_laboratory_test(Simulation& sim, const Parameters& p, TestObserver* observer) {
   LaboratoryTest test(sim, p);

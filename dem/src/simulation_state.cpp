@@ -56,6 +56,11 @@ void wall_io(IO& io, W& w) {
   io.value(w.friction);
   io.value(w.E_c);
   io.value(w.ks_kn);
+  io.values(w.surface_offset);
+  io.values(w.surface_rate);
+  io.value(w.record_forces);
+  io.values(w.force_from_particle);
+  io.values(w.contact_point);
   io.values(w.shear_displacement);
   io.values(w.glue_distance);
   io.values(w.candidates);

@@ -47,12 +47,19 @@ void Wall::apply(Particles& s, double dt) {
   Vec3 total = Vec3::Zero();
   double normal_sum = 0.0;
   int touching = 0;
+  const bool deformable = !surface_offset.empty();
+  if (record_forces && force_from_particle.size() != s.size()) {
+    force_from_particle.assign(s.size(), Vec3::Zero());
+    contact_point.assign(s.size(), Vec3::Zero());
+  }
   for (const std::int32_t i : candidates) {
     Vec3 n;
-    const double h = gap(s.position[i], n);
+    double h = gap(s.position[i], n);
+    if (deformable) h -= surface_offset[i].dot(n);
     const double r = s.radius[i];
     const bool glued = glue_distance[i] > 0.0;
     Vec3& us = shear_displacement[i];
+    if (record_forces) force_from_particle[i].setZero();
     if (!glued && h >= r) {
       us.setZero();
       continue;
@@ -63,6 +70,7 @@ void Wall::apply(Particles& s, double dt) {
     // Velocity of the sphere's material point at the contact relative to the wall.
     Vec3 v_wall = velocity;
     if (shape == WallShape::cylinder) v_wall = -radial_velocity * n;
+    if (deformable) v_wall += surface_rate[i];
     const Vec3 arm = -h * n;  // centre -> contact point
     const Vec3 v_rel = s.velocity[i] + s.angular_velocity[i].cross(arm) - v_wall;
     us -= n * n.dot(us);  // keep on the (possibly turning) tangent plane
@@ -81,6 +89,10 @@ void Wall::apply(Particles& s, double dt) {
     s.force[i] += f;
     s.torque[i] += arm.cross(fs);
     total -= f;
+    if (record_forces) {
+      force_from_particle[i] = -f;
+      contact_point[i] = s.position[i] - h * n;
+    }
     normal_sum += fn;
     ++touching;
   }

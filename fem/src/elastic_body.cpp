@@ -214,10 +214,15 @@ Vector3 ElasticBody::displacement_at(const Point& x) const {
 }
 
 Vector3 ElasticBody::reaction(types::boundary_id id) const {
-  dealii::Vector<double> residual(solution_.size());
-  full_matrix_.vmult(residual, solution_);
+  return reaction(id, solution_, dealii::Vector<double>(solution_.size()));
+}
+
+Vector3 ElasticBody::reaction(types::boundary_id id, const dealii::Vector<double>& u, const dealii::Vector<double>& load) const {
+  dealii::Vector<double> residual(u.size());
+  full_matrix_.vmult(residual, u);
   residual -= full_rhs_;
-  std::vector<bool> seen(solution_.size(), false);
+  residual -= load;
+  std::vector<bool> seen(u.size(), false);
   Vector3 sum;
   std::vector<types::global_dof_index> face_dofs(fe_.n_dofs_per_face());
   for (const auto& cell : dof_handler_.active_cell_iterators())
@@ -256,7 +261,9 @@ double ElasticBody::l2_error(const VectorField& exact) const {
   return VectorTools::compute_global_error(mesh_, per_cell, VectorTools::L2_norm);
 }
 
-void ElasticBody::output_results(const std::string& vtu_file) const {
+void ElasticBody::output_results(const std::string& vtu_file) const { output_results(vtu_file, solution_); }
+
+void ElasticBody::output_results(const std::string& vtu_file, const dealii::Vector<double>& solution_) const {
   DataOut<3> out;
   out.attach_dof_handler(dof_handler_);
   const std::vector<std::string> names(3, "displacement_m");

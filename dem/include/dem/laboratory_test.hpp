@@ -30,6 +30,7 @@
 #include <Eigen/Core>
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -137,12 +138,20 @@ private:
   bool has_lateral_wall_ = false;
   double radius_ = 0.0, area0_ = 0.0, lateral_area0_ = 0.0, mean_radius_ = 0.0;
   std::shared_ptr<Membrane> membrane_;
+  std::vector<std::shared_ptr<ForceHook>> platen_hooks_;
   TestResult result_;
   Progress progress_;
   double wall_s_before_ = 0.0;  // wall time of the run before a resume
   std::chrono::steady_clock::time_point run_start_ = std::chrono::steady_clock::now();
   bool resumed_ = false;
 };
+
+// Deformable platens live above the engine (coupling/, with deal.II): a program that links them
+// registers a factory that turns the plane wall `wall` into a deformable platen by returning the
+// hook that updates its surface. platens.type: fem without a registered factory is an error.
+using DeformablePlatenFactory =
+    std::function<std::shared_ptr<ForceHook>(Simulation& sim, std::size_t wall, const Parameters& p)>;
+void register_deformable_platens(DeformablePlatenFactory factory);
 
 // Runs the test that p.test.type names from the start.
 TestResult run_laboratory_test(Simulation& sim, const Parameters& p, TestObserver* observer = nullptr);

@@ -82,8 +82,13 @@ struct TestParameters {
 struct PlatenParameters {
   PlatenKind type = PlatenKind::rigid;
   double friction = 0.0;    // Coulomb coefficient of the platen-sphere contact (0 = frictionless)
-  double E = 200e9;         // Pa, FEM platen (later issue)
+  double E = 200e9;         // Pa, FEM platen (steel)
   double nu = 0.3;
+  double diameter = 0.0;    // m, FEM platen (0: the specimen's diameter)
+  double thickness = 10e-3; // m, FEM platen
+  int element_degree = 1;   // FEM platen: Q1 or Q2
+  int refinements = 2;      // FEM platen: global refinements of the coarse cylinder mesh
+  int update_interval = 20; // steps between FEM platen surface updates (coupling/)
 };
 
 struct OutputParameters {

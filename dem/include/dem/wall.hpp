@@ -26,6 +26,15 @@ struct Wall {
   double E_c = 0.0;                   // particle modulus the wall stiffness follows from
   double ks_kn = 0.0;
 
+  // Deformable plane (FEM platen, coupling/): the surface under sphere i is displaced by
+  // surface_offset[i] from the rigid plane through `point` (the ram), moving at surface_rate[i]
+  // between coupling updates; empty for a rigid wall. With record_forces, the force each sphere
+  // exerts on the wall and its contact point are kept for the coupling.
+  std::vector<Vec3> surface_offset, surface_rate;
+  bool record_forces = false;
+  std::vector<Vec3> force_from_particle;   // N, on the wall, by particle (zero when not touching)
+  std::vector<Vec3> contact_point;         // m, on the (displaced) surface
+
   // Per-particle contact history, indexed by particle.
   std::vector<Vec3> shear_displacement;
   std::vector<double> glue_distance;    // > 0: glued at this centre-to-wall distance

@@ -58,6 +58,7 @@ public:
   void assemble_system();
   void solve();
   void output_results(const std::string& vtu_file) const;
+  void output_results(const std::string& vtu_file, const dealii::Vector<double>& displacement) const;
 
   // The factored operator for further loads: x = K^-1 load with the same supports held at zero
   // displacement (superposition: the platen's surface compliance is built from such solves).
@@ -76,6 +77,8 @@ public:
   // Sum over the dofs of a boundary of the residual K u - f of the unconstrained system: the force
   // the supports exert on the body there, N (exact FE balance with the applied loads).
   Vector3 reaction(dealii::types::boundary_id id) const;
+  // The same for a displacement field u under extra nodal loads `load` (superposed solutions).
+  Vector3 reaction(dealii::types::boundary_id id, const dealii::Vector<double>& u, const dealii::Vector<double>& load) const;
   // Integral of the prescribed tractions over a boundary, N.
   Vector3 applied_traction_resultant(dealii::types::boundary_id id) const;
   // || u_h - u ||_L2 over the body, m.

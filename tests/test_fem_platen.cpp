@@ -1,0 +1,90 @@
+// Deformable steel platens (coupling/) on a small bonded specimen: the FE ram reaction balances the
+// sphere forces, a very stiff platen reproduces the rigid one, a steel platen's compliance lowers
+// the apparent modulus, and refining the coupling interval changes little.
+#include "coupling/fem_platen.hpp"
+#include "dem/laboratory_test.hpp"
+#include "dem/packing.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+using namespace dem;
+
+namespace {
+
+Parameters small_specimen() {
+  Parameters p;
+  p.specimen.particles = 300;
+  p.specimen.diameter = 8e-3;
+  p.specimen.height = 16e-3;
+  p.specimen.porosity = 0.44;
+  p.specimen.max_overlap_ratio = 0.08;
+  p.output.history_interval = 20;
+  p.test.max_strain = 1.2e-3;  // elastic stage
+  p.platens.thickness = 6e-3;
+  p.platens.refinements = 2;
+  return p;
+}
+
+const Particles& packing() {
+  static const Particles s = random_packing(small_specimen());
+  return s;
+}
+
+struct PlatenRun {
+  TestResult result;
+  std::vector<std::shared_ptr<coupling::FemPlatenHook>> hooks;
+};
+
+PlatenRun run_with(const Parameters& p) {
+  PlatenRun r;
+  coupling::register_fem_platens(&r.hooks);
+  auto sim = make_bonded_simulation(packing(), p);
+  r.result = run_laboratory_test(*sim, p);
+  return r;
+}
+
+}  // namespace
+
+TEST(FemPlaten, RamReactionBalancesTheSphereForces) {
+  Parameters p = small_specimen();
+  p.platens.type = PlatenKind::fem;
+  const PlatenRun r = run_with(p);
+  ASSERT_EQ(r.hooks.size(), 2u);
+  for (const auto& h : r.hooks) {
+    const Eigen::Vector3d f = h->sphere_force_sum(), ram = h->ram_reaction();
+    ASSERT_GT(std::abs(f.z()), 10.0);  // loaded
+    EXPECT_LT((f + ram).norm() / f.norm(), 1e-6) << "spheres " << f.transpose() << ", ram " << ram.transpose();
+    EXPECT_GT(h->compliance().n_face_dofs(), 100u);
+  }
+}
+
+TEST(FemPlaten, VeryStiffPlatenReproducesTheRigidPlaten) {
+  Parameters p = small_specimen();
+  const PlatenRun rigid = run_with(p);
+  p.platens.type = PlatenKind::fem;
+  p.platens.E = 200e9 * 1e4;
+  const PlatenRun stiff = run_with(p);
+  EXPECT_NEAR(stiff.result.macro.E_tangent / rigid.result.macro.E_tangent, 1.0, 2e-3);
+  EXPECT_NEAR(stiff.result.macro.nu, rigid.result.macro.nu, 2e-3);
+  EXPECT_NEAR(stiff.result.macro.peak_stress / rigid.result.macro.peak_stress, 1.0, 5e-3);
+}
+
+TEST(FemPlaten, SteelPlatenComplianceLowersTheApparentModulusAndIntervalRefinementChangesLittle) {
+  Parameters p = small_specimen();
+  const PlatenRun rigid = run_with(p);
+  p.platens.type = PlatenKind::fem;
+  const PlatenRun steel = run_with(p);
+  // Platen approach includes the platens' own compression: the apparent E drops (by about
+  // 2 t E_specimen / (H E_steel) ~ 5% here) and stays within the same order.
+  EXPECT_LT(steel.result.macro.E_tangent, 0.995 * rigid.result.macro.E_tangent);
+  EXPECT_GT(steel.result.macro.E_tangent, 0.7 * rigid.result.macro.E_tangent);
+  p.platens.update_interval = 5;
+  const PlatenRun fine = run_with(p);
+  std::printf("E rigid %.4g, steel %.4g, steel (interval 5) %.4g GPa; nu %.4f %.4f %.4f\n", rigid.result.macro.E_tangent * 1e-9,
+              steel.result.macro.E_tangent * 1e-9, fine.result.macro.E_tangent * 1e-9, rigid.result.macro.nu,
+              steel.result.macro.nu, fine.result.macro.nu);
+  EXPECT_NEAR(fine.result.macro.E_tangent / steel.result.macro.E_tangent, 1.0, 0.02);  // measured 0.9%
+  EXPECT_NEAR(fine.result.macro.nu, steel.result.macro.nu, 5e-3);
+}
