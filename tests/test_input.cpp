@@ -77,7 +77,11 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"contacts.E_c_GPa=30", "unknown input section 'contacts'"},
                       BadCase{"specimen.packing=hexagonal", "random | fcc"},
                       BadCase{"test.type=brazilian", "uniaxial | triaxial | tension | hydrostatic"},
-                      BadCase{"platens.type=fem", "not available yet"},
+                      BadCase{"platens.type=steel", "rigid | fem"},
+                      BadCase{"platens.diameter_mm=10", "at least as wide as the specimen"},
+                      BadCase{"platens.element_degree=3", "platens.element_degree"},
+                      BadCase{"test.lateral_boundary=wall", "membrane | servo_wall"},
+                      BadCase{"output.checkpoint_interval_steps=-5", "output.checkpoint_interval_steps"},
                       BadCase{"integration.timestep_safety=0", "integration.timestep_safety"},
                       BadCase{"integration.timestep_safety=2", "integration.timestep_safety"},
                       BadCase{"noequals", "expected section.key=value"}));
