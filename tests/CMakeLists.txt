@@ -60,3 +60,7 @@ gtest_discover_tests(fem_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${te
 add_executable(coupling_tests test_fem_platen.cpp)
 target_link_libraries(coupling_tests PRIVATE coupling GTest::gtest_main)
 gtest_discover_tests(coupling_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration ENVIRONMENT "${test_env}")
+add_test(NAME cli_run_fem_platens
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=${rockdem_exe} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_fem
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_fem_run.cmake)
+set_tests_properties(cli_run_fem_platens PROPERTIES LABELS integration)

@@ -88,3 +88,17 @@ TEST(FemPlaten, SteelPlatenComplianceLowersTheApparentModulusAndIntervalRefineme
   EXPECT_NEAR(fine.result.macro.E_tangent / steel.result.macro.E_tangent, 1.0, 0.02);  // measured 0.9%
   EXPECT_NEAR(fine.result.macro.nu, steel.result.macro.nu, 5e-3);
 }
+
+TEST(FemPlaten, DirectTensionThroughGluedSteelPlatens) {
+  Parameters p = small_specimen();
+  p.test.type = TestKind::tension;
+  p.test.max_strain = 2e-3;
+  p.platens.type = PlatenKind::fem;
+  auto sim_hooks = run_with(p);
+  EXPECT_GT(sim_hooks.result.tensile_strength, 5e6);
+  EXPECT_EQ(sim_hooks.result.stop_reason, "post_peak");
+  for (const auto& h : sim_hooks.hooks) {
+    const Eigen::Vector3d f = h->sphere_force_sum();
+    if (f.norm() > 0.0) EXPECT_LT((f + h->ram_reaction()).norm() / f.norm(), 1e-6);
+  }
+}
