@@ -1,1 +1,2 @@
 add_subdirectory(rockdem)
+add_subdirectory(verify)

@@ -64,3 +64,8 @@ add_test(NAME cli_run_fem_platens
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=${rockdem_exe} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_fem
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_fem_run.cmake)
 set_tests_properties(cli_run_fem_platens PROPERTIES LABELS integration)
+
+# The verification harness as an integration test (issue 5): every case of the quick suite passes.
+add_test(NAME verify_elastic_quick COMMAND $<TARGET_FILE:verify> --suite elastic --quick --threads 1
+         --out ${CMAKE_CURRENT_BINARY_DIR}/verify_quick)
+set_tests_properties(verify_elastic_quick PROPERTIES LABELS integration)

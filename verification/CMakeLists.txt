@@ -1,3 +1,8 @@
-# Reference formulas for the verification suites (closed forms; FEM references come later).
-add_library(verification INTERFACE)
-target_include_directories(verification INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Reference formulas and cases of the verification suites: closed forms (header-only), the FCC
+# lattice case on the DEM engine, and continuum FEM references of the specimen (deal.II, fem/).
+add_library(verification
+  src/fcc_lattice_case.cpp
+  src/continuum_cases.cpp
+)
+target_include_directories(verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(verification PUBLIC dem fem)

@@ -74,6 +74,21 @@ void ElasticBody::add_displacement(types::boundary_id id, VectorField u, const C
 
 void ElasticBody::add_traction(types::boundary_id id, VectorField t) { tractions_.push_back({id, std::move(t)}); }
 
+void ElasticBody::add_pressure(types::boundary_id id, double p) { pressures_.emplace_back(id, p); }
+
+double ElasticBody::boundary_area(types::boundary_id id) const {
+  const QGauss<2> face_quadrature(fe_.degree + 1);
+  FEFaceValues<3> face_values(mapping_, fe_, face_quadrature, update_JxW_values);
+  double area = 0.0;
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+    for (const auto& face : cell->face_iterators()) {
+      if (!face->at_boundary() || face->boundary_id() != id) continue;
+      face_values.reinit(cell, face);
+      for (unsigned q = 0; q < face_quadrature.size(); ++q) area += face_values.JxW(q);
+    }
+  return area;
+}
+
 void ElasticBody::add_vertex_constraint(const Point& x, unsigned component, double value) {
   vertex_constraints_.push_back({x, component, value});
 }
@@ -136,7 +151,8 @@ void ElasticBody::assemble_system() {
   const QGauss<3> quadrature(fe_.degree + 1);
   const QGauss<2> face_quadrature(fe_.degree + 1);
   FEValues<3> fe_values(mapping_, fe_, quadrature, update_values | update_gradients | update_quadrature_points | update_JxW_values);
-  FEFaceValues<3> face_values(mapping_, fe_, face_quadrature, update_values | update_quadrature_points | update_JxW_values);
+  FEFaceValues<3> face_values(mapping_, fe_, face_quadrature,
+                               update_values | update_quadrature_points | update_normal_vectors | update_JxW_values);
   const unsigned n = fe_.n_dofs_per_cell();
   FullMatrix<double> cell_matrix(n, n);
   dealii::Vector<double> cell_rhs(n);
@@ -174,6 +190,14 @@ void ElasticBody::assemble_system() {
         face_values.reinit(cell, face);
         for (unsigned q = 0; q < face_quadrature.size(); ++q) {
           const Vector3 tq = t.t(face_values.quadrature_point(q));
+          for (unsigned i = 0; i < n; ++i) cell_rhs(i) += face_values[u].value(i, q) * tq * face_values.JxW(q);
+        }
+      }
+      for (const auto& [id, pressure] : pressures_) {
+        if (face->boundary_id() != id) continue;
+        face_values.reinit(cell, face);
+        for (unsigned q = 0; q < face_quadrature.size(); ++q) {
+          const Vector3 tq = -pressure * face_values.normal_vector(q);
           for (unsigned i = 0; i < n; ++i) cell_rhs(i) += face_values[u].value(i, q) * tq * face_values.JxW(q);
         }
       }

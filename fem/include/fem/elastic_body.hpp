@@ -50,6 +50,10 @@ public:
   void set_body_force(VectorField f);  // N/m^3
   void add_displacement(dealii::types::boundary_id id, VectorField u, const dealii::ComponentMask& components);
   void add_traction(dealii::types::boundary_id id, VectorField t);  // N/m^2, on the surface
+  // Uniform pressure p (Pa, compression positive) along the discrete surface's own normal, so a
+  // polygonal (Q1) hull carries exactly -p n.
+  void add_pressure(dealii::types::boundary_id id, double p);
+  double boundary_area(dealii::types::boundary_id id) const;  // m^2, of the discrete surface
   // A single vertex's displacement component (removes rigid-body modes of a body held by
   // tractions and frictionless supports). Throws if no vertex lies within 1e-9 of `x` (relative).
   void add_vertex_constraint(const Point& x, unsigned component, double value);
@@ -111,6 +115,7 @@ private:
   };
   std::vector<Displacement> displacements_;
   std::vector<Traction> tractions_;
+  std::vector<std::pair<dealii::types::boundary_id, double>> pressures_;
   std::vector<VertexConstraint> vertex_constraints_;
 
   dealii::AffineConstraints<double> constraints_, homogeneous_constraints_;
