@@ -3,6 +3,7 @@
 add_library(verification
   src/fcc_lattice_case.cpp
   src/continuum_cases.cpp
+  src/voigt.cpp
 )
 target_include_directories(verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(verification PUBLIC dem fem)

@@ -11,6 +11,9 @@
 #include "verification/continuum_cases.hpp"
 #include "verification/fcc_elasticity.hpp"
 #include "verification/fcc_lattice_case.hpp"
+#include "verification/voigt.hpp"
+#include "dem/laboratory_test.hpp"
+#include "dem/packing.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -37,19 +40,24 @@ struct Case {
   double tolerance = 0.0;  // relative unless `absolute`
   bool absolute = false;
   bool lower_bound = false;  // pass when measured >= reference (tolerance unused)
+  bool upper_bound = false;  // pass when measured <= reference
   bool pass = false;
   double wall_s = 0.0;
   std::string note;
 };
 
-std::string kind(const Case& c) { return c.lower_bound ? "lower_bound" : c.absolute ? "absolute" : "relative"; }
+std::string kind(const Case& c) {
+  return c.lower_bound ? "lower_bound" : c.upper_bound ? "upper_bound" : c.absolute ? "absolute" : "relative";
+}
 
 class Suite {
 public:
   void add(Case c, double wall_s) {
     const double err = c.absolute ? std::abs(c.measured - c.reference)
                                   : std::abs(c.measured - c.reference) / std::max(std::abs(c.reference), 1e-300);
-    c.pass = std::isfinite(c.measured) && (c.lower_bound ? c.measured >= c.reference : err <= c.tolerance);
+    c.pass = std::isfinite(c.measured) && (c.lower_bound   ? c.measured >= c.reference
+                                                : c.upper_bound ? c.measured <= c.reference
+                                                                : err <= c.tolerance);
     c.wall_s = wall_s;
     std::cerr << std::left << std::setw(44) << c.name << (c.pass ? " pass " : " FAIL ") << std::setprecision(8)
               << c.measured << " vs " << c.reference << " (" << kind(c) << " " << c.tolerance << ", " << std::setprecision(3) << wall_s << " s)\n";
@@ -125,6 +133,36 @@ void continuum_cases(Suite& suite, const verification::ContinuumSpecimen& base, 
   suite.add(restraint, 0.0);
 }
 
+// The random packing against the Voigt estimate of its own bond fabric (an upper bound on E).
+void voigt_cases(Suite& suite, dem::Parameters p) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const dem::Particles s = dem::make_specimen(p);
+  auto sim = dem::make_bonded_simulation(s, p);
+  const dem::ContactList& c = sim->contacts();
+  std::vector<Eigen::Vector3d> n;
+  std::vector<double> l, kn, ks;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    if (c.state[k] != dem::BondState::bonded) continue;
+    const Eigen::Vector3d d = s.position[c.b[k]] - s.position[c.a[k]];
+    n.push_back(d.normalized());
+    l.push_back(d.norm());
+    kn.push_back(c.kn[k]);
+    ks.push_back(c.ks[k]);
+  }
+  const double volume = dem::pi * 0.25 * p.specimen.diameter * p.specimen.diameter * p.specimen.height;
+  const verification::IsotropicEstimate v = verification::voigt_estimate(n, l, kn, ks, volume);
+  p.test.type = dem::TestKind::uniaxial;
+  p.test.max_strain = 5e-4;  // elastic: no bond breaks before ~1.5e-3
+  const dem::TestResult r = dem::run_laboratory_test(*sim, p);
+  Case e{"random_packing_E_below_voigt", "E (Pa), tangent, frictionless rigid platens, strain to 5e-4", v.E_z,
+         "Voigt (uniform strain) estimate of the packing's own bond fabric, E along the axis: an upper bound",
+         r.macro.E_tangent, 0.0};
+  e.upper_bound = true;
+  suite.add(e, since(t0));
+  std::cerr << "  (random packing: DEM E " << r.macro.E_tangent * 1e-9 << " GPa, nu " << r.macro.nu << "; Voigt E "
+            << v.E_z * 1e-9 << " GPa along the axis (isotropic part " << v.E * 1e-9 << "), nu_zx " << v.nu_zx << ")\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -145,6 +183,7 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     Suite suite;
     fcc_cases(suite, p, quick);
+    voigt_cases(suite, p);
     verification::ContinuumSpecimen spec;
     spec.radius = 0.5 * p.specimen.diameter;
     spec.height = p.specimen.height;
