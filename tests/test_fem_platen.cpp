@@ -99,6 +99,8 @@ TEST(FemPlaten, DirectTensionThroughGluedSteelPlatens) {
   EXPECT_EQ(sim_hooks.result.stop_reason, "post_peak");
   for (const auto& h : sim_hooks.hooks) {
     const Eigen::Vector3d f = h->sphere_force_sum();
-    if (f.norm() > 0.0) EXPECT_LT((f + h->ram_reaction()).norm() / f.norm(), 1e-6);
+    if (f.norm() > 0.0) {
+      EXPECT_LT((f + h->ram_reaction()).norm() / f.norm(), 1e-6);
+    }
   }
 }
