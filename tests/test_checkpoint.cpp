@@ -1,6 +1,7 @@
 // Checkpoints: a test stopped at a safe point, saved, loaded into a fresh simulation built from the
 // same input and packing, and finished, ends exactly (bit for bit) where the uninterrupted test ends.
 #include "dem/laboratory_test.hpp"
+#include "small_specimen.hpp"
 #include "dem/packing.hpp"
 
 #include <gtest/gtest.h>
@@ -8,24 +9,11 @@
 #include <sstream>
 
 using namespace dem;
+using test_support::small_specimen;
 
 namespace {
 
-Parameters small_specimen() {
-  Parameters p;
-  p.specimen.particles = 300;
-  p.specimen.diameter = 8e-3;
-  p.specimen.height = 16e-3;
-  p.specimen.porosity = 0.44;
-  p.specimen.max_overlap_ratio = 0.08;
-  p.output.history_interval = 20;
-  return p;
-}
-
-const Particles& packing() {
-  static const Particles s = random_packing(small_specimen());
-  return s;
-}
+const Particles& packing() { return test_support::small_packing(); }
 
 struct Killed {};
 

@@ -4,6 +4,7 @@
 #include "coupling/fem_platen.hpp"
 #include "dem/laboratory_test.hpp"
 #include "dem/packing.hpp"
+#include "small_specimen.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,23 +15,14 @@ using namespace dem;
 namespace {
 
 Parameters small_specimen() {
-  Parameters p;
-  p.specimen.particles = 300;
-  p.specimen.diameter = 8e-3;
-  p.specimen.height = 16e-3;
-  p.specimen.porosity = 0.44;
-  p.specimen.max_overlap_ratio = 0.08;
-  p.output.history_interval = 20;
+  Parameters p = test_support::small_specimen();
   p.test.max_strain = 1.2e-3;  // elastic stage
   p.platens.thickness = 6e-3;
   p.platens.refinements = 2;
   return p;
 }
 
-const Particles& packing() {
-  static const Particles s = random_packing(small_specimen());
-  return s;
-}
+const Particles& packing() { return test_support::small_packing(); }
 
 struct PlatenRun {
   TestResult result;

@@ -1,6 +1,7 @@
 // Laboratory tests of Sections 3.1, 3.2 and 4.4 on a small bonded specimen: membrane resultant,
 // hydrostatic confinement, triaxial and direct tension.
 #include "dem/laboratory_test.hpp"
+#include "small_specimen.hpp"
 #include "dem/membrane.hpp"
 #include "dem/packing.hpp"
 
@@ -9,25 +10,11 @@
 #include <Eigen/Eigenvalues>
 
 using namespace dem;
+using test_support::small_specimen;
 
 namespace {
 
-Parameters small_specimen() {
-  Parameters p;
-  p.specimen.particles = 300;
-  p.specimen.diameter = 8e-3;
-  p.specimen.height = 16e-3;
-  // The walls of a smaller cylinder loosen the packing: at 0.44 it is just jammed (max overlap ~6%).
-  p.specimen.porosity = 0.44;
-  p.specimen.max_overlap_ratio = 0.08;
-  p.output.history_interval = 20;
-  return p;
-}
-
-const Particles& packing() {
-  static const Particles s = random_packing(small_specimen());
-  return s;
-}
+const Particles& packing() { return test_support::small_packing(); }
 
 // The default 2500-sphere specimen, for statistics that 300 spheres cannot give.
 const Particles& default_packing() {

@@ -1,6 +1,7 @@
 // Specimen preparation (Section 2.1): porosity, radius ratio, overlap bound, equilibrium,
 // determinism, and the packing file round trip.
 #include "dem/packing.hpp"
+#include "small_specimen.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,21 +10,11 @@
 #include <fstream>
 
 using namespace dem;
+using test_support::small_specimen;
 
 namespace {
 
 // A smaller cylinder with the default sphere size: the same preparation, ~300 spheres.
-Parameters small_specimen() {
-  Parameters p;
-  p.specimen.particles = 300;
-  p.specimen.diameter = 8e-3;
-  p.specimen.height = 16e-3;
-  // The walls of a smaller cylinder loosen the packing: at 0.44 it is just jammed (max overlap ~6%).
-  p.specimen.porosity = 0.44;
-  p.specimen.max_overlap_ratio = 0.08;
-  return p;
-}
-
 const Particles& packed(PackingReport* report = nullptr) {
   static PackingReport rep;
   static const Particles s = random_packing(small_specimen(), &rep);

@@ -2,31 +2,16 @@
 // frictionless platens on a small random specimen.
 #include "dem/packing.hpp"
 #include "dem/laboratory_test.hpp"
+#include "small_specimen.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
 using namespace dem;
+using test_support::small_specimen;
 
 namespace {
-
-Parameters small_specimen() {
-  Parameters p;
-  p.specimen.particles = 300;
-  p.specimen.diameter = 8e-3;
-  p.specimen.height = 16e-3;
-  // The walls of a smaller cylinder loosen the packing: at 0.44 it is just jammed (max overlap ~6%).
-  p.specimen.porosity = 0.44;
-  p.specimen.max_overlap_ratio = 0.08;
-  p.output.history_interval = 20;
-  return p;
-}
-
-const Particles& packing() {
-  static const Particles s = random_packing(small_specimen());
-  return s;
-}
-
+const Particles& packing() { return test_support::small_packing(); }
 }  // namespace
 
 TEST(Uniaxial, RunsToPostPeakAndCrackLogMatchesBondStates) {

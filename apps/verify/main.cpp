@@ -43,7 +43,6 @@ struct Case {
   bool upper_bound = false;  // pass when measured <= reference
   bool pass = false;
   double wall_s = 0.0;
-  std::string note;
 };
 
 std::string kind(const Case& c) {

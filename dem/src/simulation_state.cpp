@@ -69,7 +69,31 @@ void wall_io(IO& io, W& w) {
   io.value(w.n_contacts);
 }
 
+template <class IO, class E>
+void failure_io(IO& io, E& e) {
+  io.value(e.step);
+  io.value(e.time);
+  io.value(e.a);
+  io.value(e.b);
+  io.value(e.mode);
+  io.value(e.position);
+}
+
 }  // namespace
+
+// The Verlet bookkeeping and the clock (private members of Simulation).
+template <class IO, class S>
+void clock_io(IO& io, S& sim) {
+  io.tag("clock");
+  io.values(sim.position_at_rebuild_);
+  io.value(sim.max_displacement2_);
+  io.value(sim.wall_travel_);
+  io.value(sim.dt_);
+  io.value(sim.auto_time_step_);
+  io.value(sim.time_);
+  io.value(sim.step_);
+  io.value(sim.n_rebuilds_);
+}
 
 void Simulation::save_state(StateWriter& io) const {
   particles_io(io, particles_);
@@ -77,25 +101,10 @@ void Simulation::save_state(StateWriter& io) const {
   io.tag("walls");
   io.value(static_cast<std::uint64_t>(walls_.size()));
   for (const Wall& w : walls_) wall_io(io, w);
-  io.tag("clock");
-  io.values(position_at_rebuild_);
-  io.value(max_displacement2_);
-  io.value(wall_travel_);
-  io.value(dt_);
-  io.value(auto_time_step_);
-  io.value(time_);
-  io.value(step_);
-  io.value(n_rebuilds_);
+  clock_io(io, *this);
   io.tag("failures");
   io.value(static_cast<std::uint64_t>(failures_.size()));
-  for (const FailureEvent& e : failures_) {
-    io.value(e.step);
-    io.value(e.time);
-    io.value(e.a);
-    io.value(e.b);
-    io.value(e.mode);
-    io.value(e.position);
-  }
+  for (const FailureEvent& e : failures_) failure_io(io, e);
   for (const std::int64_t n : failure_counts_) io.value(n);
 }
 
@@ -113,28 +122,13 @@ void Simulation::load_state(StateReader& io) {
   if (n_walls > 64) throw std::runtime_error("checkpoint: corrupt wall count");
   walls_.assign(n_walls, Wall{});
   for (Wall& w : walls_) wall_io(io, w);
-  io.tag("clock");
-  io.values(position_at_rebuild_);
-  io.value(max_displacement2_);
-  io.value(wall_travel_);
-  io.value(dt_);
-  io.value(auto_time_step_);
-  io.value(time_);
-  io.value(step_);
-  io.value(n_rebuilds_);
+  clock_io(io, *this);
   io.tag("failures");
   std::uint64_t n_failures = 0;
   io.value(n_failures);
   if (n_failures > (std::uint64_t(1) << 32)) throw std::runtime_error("checkpoint: corrupt failure count");
   failures_.resize(n_failures);
-  for (FailureEvent& e : failures_) {
-    io.value(e.step);
-    io.value(e.time);
-    io.value(e.a);
-    io.value(e.b);
-    io.value(e.mode);
-    io.value(e.position);
-  }
+  for (FailureEvent& e : failures_) failure_io(io, e);
   for (std::int64_t& n : failure_counts_) io.value(n);
   build_adjacency();
 }

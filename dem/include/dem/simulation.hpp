@@ -117,6 +117,8 @@ public:
   std::int64_t n_neighbour_rebuilds() const { return n_rebuilds_; }
 
 private:
+  template <class IO, class S>
+  friend void clock_io(IO& io, S& sim);  // checkpoints (simulation_state.cpp)
   void compute_contact_forces();
   void gather_forces();
   void integrate();
