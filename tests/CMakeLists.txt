@@ -1,7 +1,8 @@
 include(GoogleTest)
 
 add_executable(unit_tests test_contact_law.cpp test_energy.cpp test_fcc_lattice.cpp test_input.cpp
-                          test_packing.cpp test_measurement.cpp test_voigt.cpp)
+                          test_packing.cpp test_measurement.cpp test_micromechanics.cpp test_strain_measures.cpp
+                          test_continuum_cases.cpp)
 target_link_libraries(unit_tests PRIVATE dem_io verification GTest::gtest_main)
 # CTest runs tests side by side: one OpenMP thread each, and no spinning, so they do not fight for the
 # two cores. Tests that compare thread counts set them explicitly.
@@ -19,7 +20,8 @@ foreach(case
     "impossible_porosity|--set|specimen.porosity=0.1|specimen.porosity"
     "unknown_key|--set|contact.bogus=1|unknown input key"
     "nan_value|--set|contact.tensile_MPa=nan|finite"
-    "missing_packing|--set|specimen.file=/nonexistent.csv|cannot be opened")
+    "missing_packing|--set|specimen.file=/nonexistent.csv|cannot be opened"
+    "missing_platen_mesh|--set|platens.mesh_file=/nonexistent.msh|platens.mesh_file.*cannot be opened")
   string(REPLACE "|" ";" parts "${case}")
   list(GET parts 0 name)
   list(GET parts 1 flag)
@@ -59,6 +61,7 @@ gtest_discover_tests(fem_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${te
 # Deformable FEM platens coupled to the DEM specimen (coupling/).
 add_executable(coupling_tests test_fem_platen.cpp)
 target_link_libraries(coupling_tests PRIVATE coupling GTest::gtest_main)
+target_compile_definitions(coupling_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(coupling_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration ENVIRONMENT "${test_env}")
 add_test(NAME cli_run_fem_platens
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=${rockdem_exe} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_fem

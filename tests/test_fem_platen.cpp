@@ -1,6 +1,7 @@
 // Deformable steel platens (coupling/) on a small bonded specimen: the FE ram reaction balances the
 // sphere forces, a very stiff platen reproduces the rigid one, a steel platen's compliance lowers
-// the apparent modulus, and refining the coupling interval changes little.
+// the apparent modulus, refining the coupling interval changes little, triaxial tests run through
+// them, and a stored Gmsh mesh gives the generated platen.
 #include "coupling/fem_platen.hpp"
 #include "dem/laboratory_test.hpp"
 #include "dem/packing.hpp"
@@ -95,4 +96,56 @@ TEST(FemPlaten, DirectTensionThroughGluedSteelPlatens) {
       EXPECT_LT((f + h->ram_reaction()).norm() / f.norm(), 1e-6);
     }
   }
+}
+
+TEST(FemPlaten, StoredGmshMeshGivesTheGeneratedPlaten) {
+  // meshes/platen_d16_t10.msh was written by make_platen_mesh 8 10 from the generator's coarse
+  // cylinder: read with GridIn, refined and placed, it must be the same platen to round-off.
+  coupling::PlatenSpec generated;
+  generated.radius = 8e-3;
+  generated.thickness = 10e-3;
+  generated.contact_z = 1e-3;
+  generated.below_specimen = false;
+  generated.refinements = 1;
+  coupling::PlatenSpec stored = generated;
+  stored.radius = 1.0;  // replaced by the file's
+  stored.mesh_file = ROCKDEM_SOURCE_DIR "/meshes/platen_d16_t10.msh";
+  const coupling::PlatenCompliance a(generated), b(stored);
+  EXPECT_EQ(a.n_dofs(), b.n_dofs());
+  EXPECT_EQ(a.n_face_dofs(), b.n_face_dofs());
+  EXPECT_NEAR(b.spec().radius, 8e-3, 1e-12);
+  EXPECT_NEAR(b.spec().thickness, 10e-3, 1e-12);
+  EXPECT_NEAR(b.max_point_compliance() / a.max_point_compliance(), 1.0, 1e-9);
+  const std::vector<coupling::PlatenCompliance::Stencil> at = {a.locate(1e-3, 2e-3)}, bt = {b.locate(1e-3, 2e-3)};
+  std::vector<Eigen::Vector3d> ua, ub;
+  a.displacements(at, {Eigen::Vector3d(0, 0, 10.0)}, at, ua);
+  b.displacements(bt, {Eigen::Vector3d(0, 0, 10.0)}, bt, ub);
+  EXPECT_NEAR(ub[0].z() / ua[0].z(), 1.0, 1e-9);
+
+  coupling::PlatenSpec missing = generated;
+  missing.mesh_file = "/nonexistent/platen.msh";
+  EXPECT_THROW(coupling::PlatenCompliance{missing}, std::runtime_error);
+}
+
+TEST(FemPlaten, TriaxialTestThroughSteelPlatens) {
+  // Confinement by the membrane with both FEM platens servo-controlled to p, then axial loading:
+  // the confinement balances (both platens carry p within 1%), the rams balance the spheres at the
+  // end, and the steel's compliance lowers the apparent modulus against rigid platens at the same p.
+  Parameters p = small_specimen();
+  p.test.type = TestKind::triaxial;
+  p.test.confining_pressure = 5e6;
+  p.test.max_strain = 8e-4;
+  const PlatenRun rigid = run_with(p);
+  p.platens.type = PlatenKind::fem;
+  const PlatenRun steel = run_with(p);
+  EXPECT_EQ(steel.result.stop_reason, "max_strain");
+  EXPECT_EQ(steel.result.confining_pressure, 5e6);
+  ASSERT_EQ(steel.hooks.size(), 2u);
+  for (const auto& h : steel.hooks) {
+    const Eigen::Vector3d f = h->sphere_force_sum();
+    ASSERT_GT(std::abs(f.z()), 10.0);
+    EXPECT_LT((f + h->ram_reaction()).norm() / f.norm(), 1e-6);
+  }
+  EXPECT_LT(steel.result.macro.E_tangent, 0.995 * rigid.result.macro.E_tangent);
+  EXPECT_GT(steel.result.macro.E_tangent, 0.7 * rigid.result.macro.E_tangent);
 }

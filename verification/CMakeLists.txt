@@ -3,7 +3,11 @@
 add_library(verification
   src/fcc_lattice_case.cpp
   src/continuum_cases.cpp
-  src/voigt.cpp
+  src/micromechanics.cpp
+  src/strain_measures.cpp
+  src/elastic_probe.cpp
+  src/liao_fit.cpp
+  src/svg_plot.cpp
 )
 target_include_directories(verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(verification PUBLIC dem fem)

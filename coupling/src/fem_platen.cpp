@@ -1,5 +1,7 @@
 #include "coupling/fem_platen.hpp"
 
+#include <deal.II/grid/grid_tools.h>
+
 #include "fem/cylinder_mesh.hpp"
 
 #include <deal.II/fe/mapping.h>
@@ -29,7 +31,16 @@ PlatenCompliance::PlatenCompliance(const PlatenSpec& spec) : spec_(spec) {
     contact_id_ = fem::bottom_face;
     back_id_ = fem::top_face;
   }
-  fem::make_cylinder_mesh(mesh_, m);
+  if (spec.mesh_file.empty()) {
+    fem::make_cylinder_mesh(mesh_, m);
+  } else {
+    fem::CylinderMeshSpec read;
+    fem::read_cylinder_msh(mesh_, spec.mesh_file, spec.refinements, read);
+    spec_.radius = read.radius;
+    spec_.thickness = read.z_top - read.z_bottom;
+    const double z_shift = (spec.below_specimen ? spec.contact_z - spec_.thickness : spec.contact_z) - read.z_bottom;
+    dealii::GridTools::shift(dealii::Tensor<1, 3>({0.0, 0.0, z_shift}), mesh_);
+  }
   body_ = std::make_unique<fem::ElasticBody>(mesh_, spec.degree, spec.material);
   body_->add_displacement(back_id_, [](const fem::Point&) { return fem::Vector3(); }, dealii::ComponentMask(3, true));
   body_->setup_system();
@@ -191,7 +202,12 @@ FemPlatenHook::FemPlatenHook(dem::Simulation& sim, std::size_t wall, const dem::
   spec.degree = static_cast<unsigned>(p.platens.element_degree);
   spec.refinements = static_cast<unsigned>(p.platens.refinements);
   spec.material = {p.platens.E, p.platens.nu};
+  spec.mesh_file = p.platens.mesh_file;
   platen_ = std::make_unique<PlatenCompliance>(spec);
+  if (platen_->spec().radius < 0.5 * p.specimen.diameter * (1.0 - 1e-9))
+    throw std::invalid_argument("platens.mesh_file: the platen's radius " + std::to_string(platen_->spec().radius * 1e3) +
+                          " mm is smaller than the specimen's (valid: at least " +
+                          std::to_string(0.5 * p.specimen.diameter * 1e3) + " mm)");
   const std::size_t n = sim.particles().size();
   w.surface_offset.assign(n, dem::Vec3::Zero());
   w.surface_rate.assign(n, dem::Vec3::Zero());

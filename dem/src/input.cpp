@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <functional>
 #include <map>
@@ -218,6 +219,11 @@ const std::vector<Key>& keys() {
         [](Parameters& p) -> PlatenKind& { return p.platens.type; }, "rigid walls or deformable FEM (steel) platens"));
     k.push_back(real_key("platens.friction", 0, 10, false, 1.0, [](Parameters& p) -> double& { return p.platens.friction; },
         "Coulomb friction coefficient of the platen-sphere contact"));
+    using Interface = PlatenParameters::Interface;
+    k.push_back(choice_key<Interface>("platens.interface",
+        {{"sliding", Interface::sliding}, {"glued", Interface::glued}, {"bilateral", Interface::bilateral}},
+        [](Parameters& p) -> Interface& { return p.platens.interface; },
+        "sliding (frictionless/Coulomb), glued (end spheres bonded; tension tests always), bilateral (glued normal, no shear)"));
     k.push_back(real_key("platens.E_GPa", 0, 1e4, true, 1e9, [](Parameters& p) -> double& { return p.platens.E; },
         "FEM platen Young's modulus"));
     k.push_back(real_key("platens.nu", -1, 0.5, true, 1.0, [](Parameters& p) -> double& { return p.platens.nu; },
@@ -232,6 +238,17 @@ const std::vector<Key>& keys() {
         "FEM platen mesh: global refinements of the coarse cylinder"));
     k.push_back(int_key("platens.update_interval_steps", 1, 100000, [](Parameters& p) -> int& { return p.platens.update_interval; },
         "steps between updates of the FEM platen surface from the sphere forces"));
+    {
+      Key f;
+      f.d = {"platens.mesh_file", "string", "path to a Gmsh .msh (meshes/)", "",
+             "FEM platen mesh read with deal.II's GridIn (coarse; refined platens.refinements times); its size replaces diameter_mm/thickness_mm"};
+      f.set = [](Parameters& p, const YAML::Node& n, const std::string& raw) {
+        if (!n.IsScalar()) bad("platens.mesh_file", raw, "expected a file path");
+        p.platens.mesh_file = n.as<std::string>();
+      };
+      f.get = [](const Parameters& p) { return nlohmann::json(p.platens.mesh_file); };
+      k.push_back(f);
+    }
     // output
     k.push_back(int_key("output.vtk_frames", 0, 100000, [](Parameters& p) -> int& { return p.output.vtk_frames; },
         "VTK snapshots over a test (0 = none)"));
@@ -319,6 +336,9 @@ Parameters read_parameters(const std::string& path, const std::vector<std::strin
     throw InputError("input key 'platens.diameter_mm' = '" + std::to_string(p.platens.diameter * 1e3) +
                      "': a platen must be at least as wide as the specimen (specimen.diameter_mm = " +
                      std::to_string(p.specimen.diameter * 1e3) + "), or 0 for the same");
+  if (!p.platens.mesh_file.empty() && !std::ifstream(p.platens.mesh_file))
+    throw InputError("input key 'platens.mesh_file' = '" + p.platens.mesh_file +
+                     "': the file cannot be opened (valid: a Gmsh .msh of a platen, e.g. meshes/platen_d16_t10.msh)");
   return p;
 }
 

@@ -109,10 +109,12 @@ LaboratoryTest::LaboratoryTest(Simulation& sim, const Parameters& p) : sim_(sim)
   const double e = p.contact.E_c, a = p.contact.ks_kn, mu = p.platens.friction;
   Wall bottom = make_plane(Vec3(0, 0, z_lo), Vec3::UnitZ(), e, a, mu);
   Wall top = make_plane(Vec3(0, 0, z_hi), -Vec3::UnitZ(), e, a, mu);
-  if (tension) {  // Section 4.4: the specimen-platen interface must not fail
+  using Interface = PlatenParameters::Interface;
+  if (tension || p.platens.interface != Interface::sliding) {  // Section 4.4: the interface must not fail
     const double reach = (p.contact.interaction_range - 1.0) * r_mean;
     bottom.glue(s, reach);
     top.glue(s, reach);
+    bottom.glue_shear = top.glue_shear = tension || p.platens.interface == Interface::glued;
   }
   bottom_ = sim.add_wall(std::move(bottom));
   top_ = sim.add_wall(std::move(top));

@@ -63,6 +63,7 @@ void wall_io(IO& io, W& w) {
   io.values(w.contact_point);
   io.values(w.shear_displacement);
   io.values(w.glue_distance);
+  io.value(w.glue_shear);
   io.values(w.candidates);
   io.value(w.force_on_wall);
   io.value(w.normal_force_sum);

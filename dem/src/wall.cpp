@@ -76,7 +76,10 @@ void Wall::apply(Particles& s, double dt) {
     us -= n * n.dot(us);  // keep on the (possibly turning) tangent plane
     us += (v_rel - n * n.dot(v_rel)) * dt;
     Vec3 fs = -ks * us;
-    if (!glued) {
+    if (glued && !glue_shear) {
+      us.setZero();
+      fs.setZero();
+    } else if (!glued) {
       const double limit = friction * fn;
       const double fs2 = fs.squaredNorm();
       if (fs2 > limit * limit) {

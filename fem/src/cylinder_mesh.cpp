@@ -1,9 +1,13 @@
 #include "fem/cylinder_mesh.hpp"
 
 #include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_out.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/manifold_lib.h>
 
+#include <cmath>
+#include <fstream>
 #include <stdexcept>
 
 namespace fem {
@@ -20,6 +24,54 @@ void make_cylinder_mesh(dealii::Triangulation<3>& mesh, const CylinderMeshSpec& 
   mesh.reset_all_manifolds();
   mesh.set_manifold(0, dealii::CylindricalManifold<3>(dealii::Tensor<1, 3>({0.0, 0.0, 1.0}), dealii::Point<3>()));
   mesh.refine_global(s.refinements);
+}
+
+void write_cylinder_msh(const dealii::Triangulation<3>& mesh, const std::string& file) {
+  std::ofstream out(file);
+  if (!out) throw std::runtime_error("fem: cannot write mesh file " + file);
+  dealii::GridOut g;
+  g.set_flags(dealii::GridOutFlags::Msh(true, false));  // faces with their boundary ids
+  out.precision(17);  // the stored mesh must reproduce the generated one to round-off
+  g.write_msh(mesh, out);
+}
+
+void read_cylinder_msh(dealii::Triangulation<3>& mesh, const std::string& file, unsigned refinements,
+                       CylinderMeshSpec& spec) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("fem: mesh file '" + file + "' cannot be opened");
+  mesh.clear();
+  dealii::GridIn<3> g;
+  g.attach_triangulation(mesh);
+  g.read_msh(in);
+  double r = 0.0, z0 = 1e300, z1 = -1e300;
+  for (const auto& v : mesh.get_vertices()) {
+    r = std::max(r, std::hypot(v[0], v[1]));
+    z0 = std::min(z0, v[2]);
+    z1 = std::max(z1, v[2]);
+  }
+  bool has_bottom = false, has_top = false;
+  for (const auto& cell : mesh.active_cell_iterators())
+    for (const auto& face : cell->face_iterators()) {
+      if (!face->at_boundary()) continue;
+      const double z = face->center()[2];
+      const auto id = face->boundary_id();
+      if (id == bottom_face) has_bottom = has_bottom || std::abs(z - z0) < 1e-9 * (z1 - z0);
+      if (id == top_face) has_top = has_top || std::abs(z - z1) < 1e-9 * (z1 - z0);
+      if (id == hull) {
+        for (unsigned v = 0; v < face->n_vertices(); ++v)
+          if (std::abs(std::hypot(face->vertex(v)[0], face->vertex(v)[1]) - r) > 1e-6 * r)
+            throw std::runtime_error("fem: mesh file '" + file + "': an untagged (hull) face has a vertex off the cylinder's side");
+        face->set_all_manifold_ids(0);
+      }
+    }
+  if (!has_bottom || !has_top)
+    throw std::runtime_error("fem: mesh file '" + file + "' needs physical tags 1 (face at the lowest z) and 2 (highest z)");
+  mesh.set_manifold(0, dealii::CylindricalManifold<3>(dealii::Tensor<1, 3>({0.0, 0.0, 1.0}), dealii::Point<3>()));
+  mesh.refine_global(refinements);
+  spec.radius = r;
+  spec.z_bottom = z0;
+  spec.z_top = z1;
+  spec.refinements = refinements;
 }
 
 }  // namespace fem

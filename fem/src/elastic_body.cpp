@@ -34,13 +34,16 @@ private:
   VectorField f_;
 };
 
-// Cauchy stress sigma = lambda tr(eps) I + 2 mu eps of the displacement gradient, for output.
+// Cauchy stress sigma = lambda tr(eps) I + 2 mu eps of the displacement gradient, for output, with
+// each cell's own material.
 class StressPostprocessor : public DataPostprocessorTensor<3> {
 public:
-  explicit StressPostprocessor(const ElasticMaterial& m)
-      : DataPostprocessorTensor<3>("stress_Pa", update_gradients), lambda_(m.lambda()), mu_(m.mu()) {}
+  explicit StressPostprocessor(std::function<const ElasticMaterial&(types::material_id)> material)
+      : DataPostprocessorTensor<3>("stress_Pa", update_gradients), material_(std::move(material)) {}
   void evaluate_vector_field(const DataPostprocessorInputs::Vector<3>& in,
                              std::vector<dealii::Vector<double>>& out) const override {
+    const ElasticMaterial& m = material_(in.template get_cell<3>()->material_id());
+    const double lambda_ = m.lambda(), mu_ = m.mu();
     for (unsigned q = 0; q < in.solution_gradients.size(); ++q) {
       Tensor<2, 3> grad;
       for (unsigned i = 0; i < 3; ++i) grad[i] = in.solution_gradients[q][i];
@@ -54,7 +57,7 @@ public:
   }
 
 private:
-  double lambda_, mu_;
+  std::function<const ElasticMaterial&(types::material_id)> material_;
 };
 
 }  // namespace
@@ -147,6 +150,21 @@ void ElasticBody::setup_system() {
   factored_ = false;
 }
 
+void ElasticBody::set_cell_material(types::material_id id, const ElasticMaterial& m) {
+  for (auto& [i, material] : cell_materials_)
+    if (i == id) {
+      material = m;
+      return;
+    }
+  cell_materials_.emplace_back(id, m);
+}
+
+const ElasticMaterial& ElasticBody::material_of(types::material_id id) const {
+  for (const auto& [i, material] : cell_materials_)
+    if (i == id) return material;
+  return material_;
+}
+
 void ElasticBody::assemble_system() {
   const QGauss<3> quadrature(fe_.degree + 1);
   const QGauss<2> face_quadrature(fe_.degree + 1);
@@ -158,7 +176,6 @@ void ElasticBody::assemble_system() {
   dealii::Vector<double> cell_rhs(n);
   std::vector<types::global_dof_index> dofs(n);
   const FEValuesExtractors::Vector u(0);
-  const double lambda = material_.lambda(), mu = material_.mu();
   system_matrix_ = 0.0;
   full_matrix_ = 0.0;
   system_rhs_ = 0.0;
@@ -169,6 +186,8 @@ void ElasticBody::assemble_system() {
     fe_values.reinit(cell);
     cell_matrix = 0.0;
     cell_rhs = 0.0;
+    const ElasticMaterial& m = material_of(cell->material_id());
+    const double lambda = m.lambda(), mu = m.mu();
     for (unsigned q = 0; q < quadrature.size(); ++q) {
       for (unsigned i = 0; i < n; ++i) {
         eps[i] = fe_values[u].symmetric_gradient(i, q);
@@ -294,7 +313,7 @@ void ElasticBody::output_results(const std::string& vtu_file, const dealii::Vect
   const std::vector<DataComponentInterpretation::DataComponentInterpretation> kinds(
       3, DataComponentInterpretation::component_is_part_of_vector);
   out.add_data_vector(solution_, names, DataOut<3>::type_dof_data, kinds);
-  const StressPostprocessor stress(material_);
+  const StressPostprocessor stress([this](types::material_id id) -> const ElasticMaterial& { return material_of(id); });
   out.add_data_vector(solution_, stress);
   out.build_patches(mapping_, fe_.degree, DataOut<3>::curved_inner_cells);
   std::ofstream f(vtu_file);

@@ -38,6 +38,9 @@ struct PlatenSpec {
   unsigned degree = 1;
   unsigned refinements = 2;
   fem::ElasticMaterial material;
+  // A coarse Gmsh mesh (meshes/; fem::read_cylinder_msh) instead of the generated one: its radius
+  // and thickness replace `radius` and `thickness`, and it is placed like the generated platen.
+  std::string mesh_file;
 };
 
 class PlatenCompliance {

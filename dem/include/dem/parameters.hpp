@@ -82,6 +82,11 @@ struct TestParameters {
 struct PlatenParameters {
   PlatenKind type = PlatenKind::rigid;
   double friction = 0.0;    // Coulomb coefficient of the platen-sphere contact (0 = frictionless)
+  // Sphere-platen interface: sliding (frictionless or Coulomb, compression only), glued (spheres
+  // within reach bonded in normal and shear, as tension tests always are: the DEM's "bonded
+  // platens"), or bilateral (glued in the normal direction only, no shear: the DEM analogue of a
+  // continuum's frictionless rigid platen, every end sphere held from the start).
+  enum class Interface { sliding, glued, bilateral } interface = Interface::sliding;
   double E = 200e9;         // Pa, FEM platen (steel)
   double nu = 0.3;
   double diameter = 0.0;    // m, FEM platen (0: the specimen's diameter)
@@ -89,6 +94,7 @@ struct PlatenParameters {
   int element_degree = 1;   // FEM platen: Q1 or Q2
   int refinements = 2;      // FEM platen: global refinements of the coarse cylinder mesh
   int update_interval = 20; // steps between FEM platen surface updates (coupling/)
+  std::string mesh_file;    // FEM platen: a coarse Gmsh mesh (meshes/) instead of the generated one
 };
 
 struct OutputParameters {

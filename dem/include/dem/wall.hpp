@@ -38,6 +38,8 @@ struct Wall {
   // Per-particle contact history, indexed by particle.
   std::vector<Vec3> shear_displacement;
   std::vector<double> glue_distance;    // > 0: glued at this centre-to-wall distance
+  bool glue_shear = true;               // glued spheres also hold tangentially (false: bilateral
+                                        // normal spring, no shear: a frictionless platen without gaps)
   std::vector<std::int32_t> candidates; // particles within reach, refreshed with the neighbour list
 
   // Results of the last evaluation.

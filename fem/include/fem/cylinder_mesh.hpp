@@ -6,6 +6,8 @@
 
 #include <deal.II/grid/tria.h>
 
+#include <string>
+
 namespace fem {
 
 enum CylinderBoundary : unsigned { hull = 0, bottom_face = 1, top_face = 2 };
@@ -19,5 +21,14 @@ struct CylinderMeshSpec {
 };
 
 void make_cylinder_mesh(dealii::Triangulation<3>& mesh, const CylinderMeshSpec& spec);
+
+// Coarse cylinders as Gmsh files (meshes/): write_cylinder_msh saves a mesh (refinements 0 is what
+// one stores) with its face boundary ids as physical tags (the hull, id 0, is what is left
+// untagged); read_cylinder_msh reads one with deal.II's GridIn, checks that it is a cylinder along
+// z with faces 1 (lowest z) and 2 (highest z), attaches the hull's CylindricalManifold, refines it
+// `refinements` times, and returns its radius and z range through `spec`.
+void write_cylinder_msh(const dealii::Triangulation<3>& mesh, const std::string& file);
+void read_cylinder_msh(dealii::Triangulation<3>& mesh, const std::string& file, unsigned refinements,
+                       CylinderMeshSpec& spec);
 
 }  // namespace fem

@@ -47,6 +47,9 @@ public:
   ElasticBody(const dealii::Triangulation<3>& mesh, unsigned degree, const ElasticMaterial& material);
 
   // Problem definition, before setup_system().
+  // Cells whose material_id is `id` take `m` instead of the body's material (a specimen between
+  // steel platens in one mesh, bonded at the shared faces).
+  void set_cell_material(dealii::types::material_id id, const ElasticMaterial& m);
   void set_body_force(VectorField f);  // N/m^3
   void add_displacement(dealii::types::boundary_id id, VectorField u, const dealii::ComponentMask& components);
   void add_traction(dealii::types::boundary_id id, VectorField t);  // N/m^2, on the surface
@@ -94,6 +97,8 @@ private:
 
   const dealii::Triangulation<3>& mesh_;
   ElasticMaterial material_;
+  std::vector<std::pair<dealii::types::material_id, ElasticMaterial>> cell_materials_;
+  const ElasticMaterial& material_of(dealii::types::material_id id) const;
   dealii::FESystem<3> fe_;
   dealii::MappingQ<3> mapping_;
   dealii::DoFHandler<3> dof_handler_;

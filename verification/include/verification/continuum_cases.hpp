@@ -6,6 +6,16 @@
 //     apparent E above E.
 //   lateral pressure p on the hull and both ends (hydrostatic): uniform compression, volumetric
 //     strain p / K (Lame).
+//   steel platens (bonded): the specimen between two elastic platens of its diameter in one mesh,
+//     platen back faces bonded to the rams (held / moved by delta); apparent strain = ram approach
+//     over the specimen height, as the DEM's FEM-platen test measures it.
+//   steel platens (frictionless, series estimate): the specimen in uniform uniaxial stress sigma,
+//     each platen (back face held) under the uniform pressure sigma on its contact face; apparent
+//     strain = sigma / E + 2 w / H with w the area-mean face displacement. Approximate: the
+//     platen's dished face would make the real frictionless stress non-uniform.
+// nu_hull_mean is the mean radial strain of the hull vertices over the specimen's height over the
+// axial strain (what the DEM's boundary spheres measure); nu, for frictionless platens, is the
+// mid-height value.
 #pragma once
 
 #include "fem/elastic_body.hpp"
@@ -21,12 +31,20 @@ struct ContinuumSpecimen {
 struct ApparentResponse {
   double E = 0.0;             // Pa: platen stress / platen strain
   double nu = 0.0;            // mid-height radial displacement / radius over axial strain
+  double nu_hull_mean = 0.0;
   double volumetric_strain = 0.0;
   std::size_t n_dofs = 0;
 };
 
 enum class PlatenCondition { frictionless, bonded };
 ApparentResponse rigid_platen_compression(const ContinuumSpecimen& s, PlatenCondition c, double axial_strain = 1e-4);
+struct SteelPlatens {
+  fem::ElasticMaterial material{200e9, 0.3};
+  double thickness = 10e-3;  // m
+};
+enum class PlatenInterface { bonded, frictionless_series };
+ApparentResponse steel_platen_compression(const ContinuumSpecimen& s, const SteelPlatens& platens, PlatenInterface c,
+                                          double axial_strain = 1e-4);
 ApparentResponse hydrostatic_compression(const ContinuumSpecimen& s, double pressure);
 
 }  // namespace verification

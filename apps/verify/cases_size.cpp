@@ -1,0 +1,77 @@
+// Case 6, reported without pass/fail: the particle-size dependence of E and nu (Fig. 14a: mean
+// radii 0.55 to 1.10 mm here, in the same 16 x 32 mm cylinder), one packing per
+// size, frictionless rigid platens; the packing-to-packing scatter at the input size comes from
+// the seeds of the suite. Not run with --quick (the finest packing alone takes minutes).
+#include "suite.hpp"
+
+#include "dem/packing.hpp"
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+namespace verify {
+
+void size_cases(Suite& suite, Context& ctx) {
+  suite.add({"packing_scatter_E", "sample standard deviation of E over the seeds (Pa)", ctx.E_mean(),
+             "mean E of " + std::to_string(ctx.specimens.size()) + " seeds (reference column)", ctx.E_std(), 0.0, Judge::info});
+  suite.add({"packing_scatter_nu", "sample standard deviation of nu over the seeds", ctx.nu_mean(),
+             "mean nu of the seeds (reference column)", ctx.nu_std(), 0.0, Judge::info});
+  if (ctx.quick) return;
+  // N for mean radii of about 1.10, 0.89, 0.70 (the default) and 0.55 mm. Fewer, larger spheres
+  // jam at a higher porosity in the same cylinder (more of it is wall layer); the starting
+  // porosities above the input's are where these sizes were found to jam (610 spheres: 0.45,
+  // 1192 and 5071: 0.43, against 0.42 for 2500). Fig. 14a's 0.44 mm (about 10^4 spheres) is left
+  // out: its packing alone takes over ten minutes on two cores.
+  const double n0 = ctx.p.specimen.particles;
+  const std::vector<double> radius_factor = {1.6, 1.28, 1.0, 0.79};
+  const std::vector<double> extra_porosity = {0.03, 0.01, 0.0, 0.01};
+  nlohmann::json rows = nlohmann::json::array();
+  verification::PlotSeries e_series{"DEM E", {}, {}};
+  e_series.markers = true;
+  for (std::size_t size = 0; size < radius_factor.size(); ++size) {
+    const double k = radius_factor[size];
+    const auto t0 = std::chrono::steady_clock::now();
+    dem::Parameters p = ctx.p;
+    if (k != 1.0) p.specimen.porosity = std::min(0.70, p.specimen.porosity + extra_porosity[size]);
+    p.specimen.particles = static_cast<int>(std::lround(n0 / (k * k * k)));
+    // A packing that still cannot jam with small overlaps is retried at +0.01 steps; the porosity
+    // used is reported.
+    dem::Particles packing;
+    if (k == 1.0) {
+      packing = ctx.specimens.front().packing;
+    } else {
+      for (int attempt = 0;; ++attempt) {
+        try {
+          packing = dem::make_specimen(p);
+          break;
+        } catch (const std::runtime_error& e) {
+          if (attempt == 4) throw;
+          p.specimen.porosity += 0.01;
+          std::cerr << "  size study: " << p.specimen.particles << " spheres do not jam at the porosity asked; retrying at "
+                    << p.specimen.porosity << std::endl;
+        }
+      }
+    }
+    const verification::ElasticProbeResult r =
+        k == 1.0 ? ctx.specimens.front().frictionless : verification::elastic_compression(packing, p);
+    double mean_r = 0.0;
+    for (const double x : packing.radius) mean_r += x / static_cast<double>(packing.size());
+    std::ostringstream name;
+    name << "size_E_mean_radius_" << std::fixed;
+    name.precision(2);
+    name << mean_r * 1e3 << "mm";
+    suite.add({name.str(), "E (Pa), " + std::to_string(packing.size()) + " spheres; nu in the report data",
+               ctx.E_mean(), "E of the input size (seed mean, reference column)", r.platen.E, 0.0, Judge::info}, since(t0));
+    rows.push_back({{"n_particles", packing.size()}, {"mean_radius_mm", mean_r * 1e3}, {"porosity", p.specimen.porosity},
+                    {"E_GPa", r.platen.E * 1e-9},
+                    {"nu", r.platen.nu}, {"wall_s", since(t0)}});
+    e_series.x.push_back(mean_r * 1e3);
+    e_series.y.push_back(r.platen.E * 1e-9);
+  }
+  ctx.data["size"] = rows;
+  ctx.plots.push_back({"size_dependence", {"Particle size dependence of E (Fig. 14a)", "mean radius (mm)", "E (GPa)", {e_series}}});
+}
+
+}  // namespace verify

@@ -1,0 +1,47 @@
+// Continuum references with steel platens (verification/continuum_cases) against closed forms that
+// hold exactly when Poisson's ratios vanish, and the rigid limit.
+#include "verification/continuum_cases.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace verification;
+
+TEST(SteelPlatens, BondedStackWithoutPoissonEffectIsASeriesOfBars) {
+  // nu = 0 in specimen and platens: no lateral coupling, so the bonded stack is three bars in
+  // series, exact for linear elements: E_app = H / (H / E + 2 t / E_p). By hand with E = 60 GPa,
+  // E_p = 200 GPa, H = 32 mm, t = 10 mm: 32 / (32 / 60 + 20 / 200) = 32 / 0.63333 = 50.526 GPa.
+  ContinuumSpecimen s;
+  s.material = {60e9, 0.0};
+  s.refinements = 0;
+  const SteelPlatens steel{{200e9, 0.0}, 10e-3};
+  const ApparentResponse r = steel_platen_compression(s, steel, PlatenInterface::bonded);
+  EXPECT_NEAR(r.E, 32.0 / (32.0 / 60.0 + 20.0 / 200.0) * 1e9, 1e-9 * r.E);
+  EXPECT_NEAR(r.nu_hull_mean, 0.0, 1e-9);
+  const ApparentResponse f = steel_platen_compression(s, steel, PlatenInterface::frictionless_series);
+  EXPECT_NEAR(f.E, r.E, 1e-9 * r.E);  // the same series of bars
+}
+
+TEST(SteelPlatens, StiffPlatensReproduceBondedRigidPlatens) {
+  ContinuumSpecimen s;
+  s.material = {70e9, 0.25};
+  s.refinements = 1;
+  const SteelPlatens rigid{{1e18, 0.3}, 10e-3};
+  const ApparentResponse steel = steel_platen_compression(s, rigid, PlatenInterface::bonded);
+  const ApparentResponse bonded = rigid_platen_compression(s, PlatenCondition::bonded);
+  // The two meshes differ along z (2 mm coarse cells in the stack, 8 mm in the specimen alone), so
+  // they agree to their discretisation error at one refinement: 0.45% on E, 0.006 on nu measured.
+  EXPECT_NEAR(steel.E / bonded.E, 1.0, 1e-2);
+  EXPECT_NEAR(steel.nu_hull_mean, bonded.nu_hull_mean, 1e-2);
+  // End restraint lowers the hull-mean nu below the material's.
+  EXPECT_LT(bonded.nu_hull_mean, 0.25);
+}
+
+TEST(SteelPlatens, SoftPlatensLowerTheApparentModulus) {
+  ContinuumSpecimen s;
+  s.material = {70e9, 0.25};
+  s.refinements = 0;
+  const ApparentResponse a = steel_platen_compression(s, {{200e9, 0.3}, 10e-3}, PlatenInterface::bonded);
+  const ApparentResponse b = steel_platen_compression(s, {{100e9, 0.3}, 10e-3}, PlatenInterface::bonded);
+  EXPECT_LT(b.E, a.E);
+  EXPECT_LT(a.E, 70e9 * 1.1);
+}
