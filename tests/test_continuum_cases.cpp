@@ -45,3 +45,17 @@ TEST(SteelPlatens, SoftPlatensLowerTheApparentModulus) {
   EXPECT_LT(b.E, a.E);
   EXPECT_LT(a.E, 70e9 * 1.1);
 }
+
+TEST(RigidPlatens, BulgeProfileIsFlatWithoutFrictionAndPinnedAtBondedEnds) {
+  ContinuumSpecimen s;
+  s.material = {70e9, 0.25};
+  s.refinements = 1;
+  const ApparentResponse free = rigid_platen_compression(s, PlatenCondition::frictionless);
+  ASSERT_GE(free.bulge.size(), 5u);
+  for (const auto& [z, f] : free.bulge) EXPECT_NEAR(f, 0.25, 1e-9) << "z " << z;  // homogeneous: u_r / r = nu eps
+  const ApparentResponse held = rigid_platen_compression(s, PlatenCondition::bonded);
+  EXPECT_NEAR(held.bulge.front().second, 0.0, 1e-12);  // the bonded ends cannot move radially
+  EXPECT_NEAR(held.bulge.back().second, 0.0, 1e-12);
+  const double mid = held.bulge[held.bulge.size() / 2].second;
+  EXPECT_GT(mid, held.nu_hull_mean);  // the barrel: largest at mid-height
+}

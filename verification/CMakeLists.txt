@@ -8,6 +8,7 @@ add_library(verification
   src/elastic_probe.cpp
   src/liao_fit.cpp
   src/svg_plot.cpp
+  src/two_sphere_case.cpp
 )
 target_include_directories(verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(verification PUBLIC dem fem)

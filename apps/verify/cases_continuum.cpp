@@ -194,6 +194,22 @@ void continuum_cases(Suite& suite, Context& ctx) {
   plot.series = {cont, demp};
   plot.x_label = "0 rigid frictionless, 1 rigid bonded, 2 rigid mu 0.3, 3 steel bonded, 4 steel frictionless";
   ctx.plots.push_back({"dem_vs_continuum", plot});
+  verification::Plot bulge{"Continuum radial bulge: u_r / (r eps_axial) along the specimen", "z (mm)",
+                           "u_r / (r eps_axial)", {}};
+  for (const auto& [label, response] : {std::pair<std::string, const verification::ApparentResponse*>{"rigid bonded", &bonded_fine},
+                                        {"steel bonded", &steel_bonded_fine}}) {
+    verification::PlotSeries series{label, {}, {}};
+    nlohmann::json rows = nlohmann::json::array();
+    for (const auto& [z, f] : response->bulge) {
+      series.x.push_back(z * 1e3);
+      series.y.push_back(f);
+      rows.push_back({z * 1e3, f});
+    }
+    bulge.series.push_back(series);
+    ctx.data["continuum"]["bulge_" + std::string(label == "rigid bonded" ? "rigid_bonded" : "steel_bonded") +
+                          "_z_mm_vs_ur_over_r_eps"] = rows;
+  }
+  ctx.plots.push_back({"continuum_bulge", bulge});
 }
 
 }  // namespace verify

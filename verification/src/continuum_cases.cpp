@@ -24,7 +24,8 @@ fem::CylinderMeshSpec mesh_spec(const ContinuumSpecimen& s) {
 // Mean radial strain u_r / r of the hull over z in [z0, z1]: vertex values averaged around each
 // ring of vertices, then integrated along z with the trapezoid rule (a line integral over the
 // piecewise linear profile).
-double hull_mean_radial(const fem::ElasticBody& body, double z0, double z1) {
+double hull_mean_radial(const fem::ElasticBody& body, double z0, double z1,
+                        std::vector<std::pair<double, double>>* profile = nullptr) {
   std::set<unsigned> seen;
   std::map<long, std::pair<double, int>> rings;  // z in nm -> (sum, count)
   for (const auto& cell : body.dof_handler().active_cell_iterators())
@@ -45,6 +46,7 @@ double hull_mean_radial(const fem::ElasticBody& body, double z0, double z1) {
   bool first = true;
   for (const auto& [z_nm, ring] : rings) {
     const double z = z_nm * 1e-9, f = ring.first / ring.second;
+    if (profile) profile->emplace_back(z, f);
     if (!first) integral += 0.5 * (f + f_prev) * (z - z_prev);
     first = false;
     z_prev = z;
@@ -86,7 +88,8 @@ ApparentResponse rigid_platen_compression(const ContinuumSpecimen& s, PlatenCond
     const fem::Vector3 side = body.displacement_at(fem::Point(s.radius, 0, 0.5 * s.height));
     r.nu = side[0] / s.radius / axial_strain;
   }
-  r.nu_hull_mean = hull_mean_radial(body, 0.0, s.height) / axial_strain;
+  r.nu_hull_mean = hull_mean_radial(body, 0.0, s.height, &r.bulge) / axial_strain;
+  for (auto& [z, f] : r.bulge) f /= axial_strain;
   return r;
 }
 
@@ -149,7 +152,8 @@ ApparentResponse steel_platen_compression(const ContinuumSpecimen& s, const Stee
   r.n_dofs = body.n_dofs();
   const double force = -body.reaction(fem::top_face)[2];
   r.E = force / body.boundary_area(fem::top_face) / axial_strain;
-  r.nu_hull_mean = hull_mean_radial(body, 0.0, H) / axial_strain;
+  r.nu_hull_mean = hull_mean_radial(body, 0.0, H, &r.bulge) / axial_strain;
+  for (auto& [z, f] : r.bulge) f /= axial_strain;
   return r;
 }
 

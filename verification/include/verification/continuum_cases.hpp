@@ -20,6 +20,9 @@
 
 #include "fem/elastic_body.hpp"
 
+#include <utility>
+#include <vector>
+
 namespace verification {
 
 struct ContinuumSpecimen {
@@ -32,6 +35,8 @@ struct ApparentResponse {
   double E = 0.0;             // Pa: platen stress / platen strain
   double nu = 0.0;            // mid-height radial displacement / radius over axial strain
   double nu_hull_mean = 0.0;
+  // Radial bulge profile: (z, u_r / r / axial strain) at each ring of hull vertices in the specimen.
+  std::vector<std::pair<double, double>> bulge;
   double volumetric_strain = 0.0;
   std::size_t n_dofs = 0;
 };
