@@ -1,7 +1,7 @@
 # Kills `rockdem run` part-way (after its first checkpoints), resumes it with --resume DIR, and
 # checks that it finishes with the same summary numbers and the same history and crack log as an
 # uninterrupted run. Whenever the kill lands (before the first checkpoint, between checkpoints, or
-# after the end), the resumed run must agree.
+# after the end), once the run files exist the resumed run must agree.
 set(args run --set specimen.particles=300 --set specimen.diameter_mm=8 --set specimen.height_mm=16
     --set specimen.porosity=0.44 --set specimen.max_overlap_ratio=0.08 --set output.vtk_frames=4
     --set output.checkpoint_interval_steps=3000)
@@ -10,8 +10,18 @@ execute_process(COMMAND ${ROCKDEM} ${args} --threads 1 --out ${OUT}/full RESULT_
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "uninterrupted run failed (${rc}): ${err}")
 endif()
-execute_process(COMMAND ${ROCKDEM} ${args} --threads 1 --out ${OUT}/killed TIMEOUT ${KILL_AFTER_S}
-                RESULT_VARIABLE rc ERROR_VARIABLE err)
+# A kill before the run has written its run files (input, overrides, packing) leaves nothing to
+# resume (--resume then says "not a run directory", as it should): on a loaded machine 2.5 s can
+# land there, so the kill is retried later (5, 10, 20, 40 s) until the run files exist.
+foreach(delay ${KILL_AFTER_S} 5 10 20 40)
+  file(REMOVE_RECURSE ${OUT}/killed)
+  execute_process(COMMAND ${ROCKDEM} ${args} --threads 1 --out ${OUT}/killed TIMEOUT ${delay}
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(EXISTS ${OUT}/killed/packing.csv)
+    break()
+  endif()
+  message(STATUS "killed after ${delay} s, before the run files were written; retrying later")
+endforeach()
 if(EXISTS ${OUT}/killed/summary.json)
   message(STATUS "the run finished before the kill (${rc}); resuming it must still agree")
 elseif(NOT EXISTS ${OUT}/killed/checkpoint.bin)
