@@ -126,7 +126,7 @@ public:
     {
       std::ofstream f(tmp, std::ios::binary);
       dem::StateWriter w(f);
-      w.tag("rockdem checkpoint v1");
+      w.tag("rockdem checkpoint v2");  // v2: walls carry glue_shear (platens.interface)
       w.value(fingerprint_);
       w.value(frame_);
       w.value(static_cast<std::uint64_t>(pvd_.entries().size()));
@@ -146,7 +146,7 @@ public:
     if (!fs::exists(file)) return false;
     std::ifstream f(file, std::ios::binary);
     dem::StateReader r(f);
-    r.tag("rockdem checkpoint v1");
+    r.tag("rockdem checkpoint v2");
     std::string fingerprint;
     r.value(fingerprint);
     if (fingerprint != fingerprint_)
