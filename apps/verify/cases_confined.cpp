@@ -25,7 +25,7 @@ void confined_cases(Suite& suite, Context& ctx) {
   const verification::StrainMeasure& apparent = sp.frictionless.platen;
   const double K_int = interior.E / (3.0 * (1.0 - 2.0 * interior.nu));
   const double K_app = apparent.E / (3.0 * (1.0 - 2.0 * apparent.nu));
-  const double tol_E = std::max(0.02, 2.0 * ctx.E_std() / ctx.E_mean()), tol_nu = std::max(0.01, 2.0 * ctx.nu_std());
+  const double tol_E = ctx.tolerance_E(), tol_nu = ctx.tolerance_nu();
   const double tol_K = tol_E + 2.0 * tol_nu / (1.0 - 2.0 * interior.nu);  // dK/K = dE/E + 2 dnu / (1 - 2 nu)
   auto t0 = std::chrono::steady_clock::now();
   dem::Parameters q = ctx.p;
@@ -47,7 +47,7 @@ void confined_cases(Suite& suite, Context& ctx) {
   suite.add({"confined_membrane_vs_rigid_wall_interior", "interior volumetric strain under the membrane",
              w.volumetric_strain_fit, "same specimen in a rigid frictionless wall servo-controlled to p (tolerance 2%)",
              m.volumetric_strain_fit, 0.02}, since(t0));
-  const verification::BondFabric f = verification::bond_fabric(sp.packing, ctx.p);
+  const verification::BondFabric& f = sp.fabric;
   const verification::IsotropicEstimate v = verification::voigt_estimate(f.normals, f.lengths, f.kn, f.ks, f.volume);
   suite.add({"confined_K_below_voigt", "K (Pa) of the specimen under the membrane (platens + boundary spheres)", v.K_hydrostatic,
              "Voigt estimate of the bonds under hydrostatic stress: an upper bound", m.bulk_modulus, 0.0, Judge::upper_bound});

@@ -65,7 +65,7 @@ void continuum_cases(Suite& suite, Context& ctx) {
   base.radius = 0.5 * ctx.p.specimen.diameter;
   base.height = ctx.p.specimen.height;
   base.material = {ctx.E_mean(), ctx.nu_mean()};
-  const double tol_E = std::max(0.02, 2.0 * ctx.E_std() / ctx.E_mean()), tol_nu = std::max(0.01, 2.0 * ctx.nu_std());
+  const double tol_E = ctx.tolerance_E(), tol_nu = ctx.tolerance_nu();
   const std::string scatter = " (tolerance: packing scatter over " + std::to_string(ctx.specimens.size()) + " seeds)";
   std::cerr << "  continuum material = DEM frictionless mean: E " << base.material.E * 1e-9 << " GPa (sd "
             << ctx.E_std() * 1e-9 << "), nu " << base.material.nu << " (sd " << ctx.nu_std() << "); tolerances "

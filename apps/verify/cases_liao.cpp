@@ -67,7 +67,7 @@ void liao_cases(Suite& suite, Context& ctx) {
              "Sec. 4.1 and Fig. 6: nu independent of E_c", worst_nu, 0.005, Judge::absolute});
 
   // The Voigt bound at every K_s/K_n (the fabric's springs scale with E_c and K_s/K_n).
-  const verification::BondFabric f0 = verification::bond_fabric(sp.packing, ctx.p);
+  const verification::BondFabric& f0 = sp.fabric;
   for (const double a : alphas) {
     verification::BondFabric f = f0;
     for (std::size_t c = 0; c < f.ks.size(); ++c) f.ks[c] = a * f.kn[c];

@@ -13,7 +13,7 @@ namespace verify {
 void micromechanics_cases(Suite& suite, Context& ctx) {
   const auto t0 = std::chrono::steady_clock::now();
   const Specimen& s = ctx.specimens.front();
-  const verification::BondFabric f = verification::bond_fabric(s.packing, ctx.p);
+  const verification::BondFabric& f = s.fabric;
   const verification::IsotropicEstimate v = verification::voigt_estimate(f.normals, f.lengths, f.kn, f.ks, f.volume);
   const verification::IsotropicEstimate st = verification::static_estimate(f.normals, f.lengths, f.kn, f.ks, f.volume);
   const verification::ElasticProbeResult& r = s.frictionless;

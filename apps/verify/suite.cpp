@@ -2,6 +2,7 @@
 
 #include "dem/packing.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -63,6 +64,9 @@ double Context::E_std() const { return mean_std(specimens, [](const Specimen& s)
 double Context::nu_mean() const { return mean_std(specimens, [](const Specimen& s) { return s.frictionless.platen.nu; }).first; }
 double Context::nu_std() const { return mean_std(specimens, [](const Specimen& s) { return s.frictionless.platen.nu; }).second; }
 
+double Context::tolerance_E() const { return std::max(0.02, 2.0 * E_std() / E_mean()); }
+double Context::tolerance_nu() const { return std::max(0.01, 2.0 * nu_std()); }
+
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -77,6 +81,7 @@ void specimen_setup(Context& ctx) {
     s.seed = p.specimen.seed + static_cast<std::uint64_t>(k);
     p.specimen.seed = s.seed;
     s.packing = dem::make_specimen(p);
+    s.fabric = verification::bond_fabric(s.packing, p);
     s.frictionless = verification::elastic_compression(s.packing, p);
     std::cerr << "  specimen seed " << s.seed << ": frictionless rigid platens E " << std::setprecision(4)
               << s.frictionless.platen.E * 1e-9 << " GPa, nu " << s.frictionless.platen.nu << " ("

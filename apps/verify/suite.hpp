@@ -42,10 +42,11 @@ private:
   std::vector<Case> cases_;
 };
 
-// One packing seed with its frictionless rigid-platen elastic response.
+// One packing seed with its bond fabric and its frictionless rigid-platen elastic response.
 struct Specimen {
   std::uint64_t seed = 0;
   dem::Particles packing;
+  verification::BondFabric fabric;  // at the input's E_c and K_s/K_n
   verification::ElasticProbeResult frictionless;
 };
 
@@ -60,6 +61,10 @@ struct Context {
   double E_std() const;
   double nu_mean() const;
   double nu_std() const;
+  // The packing scatter a DEM-vs-reference case is judged with: twice the sample standard
+  // deviation over the seeds, at least 2% relative on E and 0.01 absolute on nu.
+  double tolerance_E() const;
+  double tolerance_nu() const;
 };
 
 double since(std::chrono::steady_clock::time_point t0);
