@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <set>
 
 using namespace fem;
 
@@ -121,3 +122,82 @@ TEST(Convergence, ManufacturedSolutionConvergesAtTheElementOrder) {
     }
   }
 }
+
+// Two bodies of one mesh (make_cylinder_stack) joined by ties.
+class CylinderStack : public ::testing::TestWithParam<unsigned> {
+protected:
+  void make(dealii::Triangulation<3>& mesh, unsigned refinements) {
+    std::vector<CylinderMeshSpec> parts(2);
+    parts[0].z_bottom = -10e-3;
+    parts[0].z_top = 0.0;
+    parts[0].axial_cells = 2;
+    parts[1].z_bottom = 0.0;
+    parts[1].z_top = 16e-3;
+    parts[1].axial_cells = 3;
+    make_cylinder_stack(mesh, parts, refinements);
+  }
+};
+
+TEST_P(CylinderStack, PartsStaySeparateBodiesWithTheirOwnFaces) {
+  dealii::Triangulation<3> one, mesh;
+  CylinderMeshSpec single;
+  single.refinements = 0;
+  make_cylinder_mesh(one, single);
+  make(mesh, 0);
+  // A layer of the coarse cylinder has as many vertices as `one` has per end; the touching faces
+  // are duplicated, not shared.
+  EXPECT_EQ(mesh.n_vertices(), one.n_vertices() / 2 * (3 + 4));
+  std::set<dealii::types::boundary_id> ids;
+  for (const auto& cell : mesh.active_cell_iterators())
+    for (const auto& face : cell->face_iterators())
+      if (face->at_boundary()) {
+        ids.insert(face->boundary_id());
+        if (face->boundary_id() == stack_top_face(0) || face->boundary_id() == stack_bottom_face(1))
+          EXPECT_NEAR(face->center()[2], 0.0, 1e-15);
+      }
+  EXPECT_EQ(ids, (std::set<dealii::types::boundary_id>{hull, 1, 2, 3, 4}));
+}
+
+TEST_P(CylinderStack, FullyTiedBodiesPassThePatchTest) {
+  // Tied in all components, two bodies are one: a linear field on the outer boundary is
+  // reproduced to round-off in both, through the interface.
+  dealii::Triangulation<3> mesh;
+  make(mesh, 1);
+  ElasticBody body(mesh, GetParam(), steel);
+  const dealii::ComponentMask all(3, true);
+  for (const dealii::types::boundary_id id : {dealii::types::boundary_id(hull), stack_bottom_face(0), stack_top_face(1)})
+    body.add_displacement(id, linear_field, all);
+  for (unsigned c = 0; c < 3; ++c) body.tie_component(stack_bottom_face(1), stack_top_face(0), c);
+  body.setup_system();
+  body.assemble_system();
+  body.solve();
+  EXPECT_LT(body.l2_error(linear_field), 1e-12 * 1e-6);  // field ~1e-6 m over a ~1e-6 m^3 body
+}
+
+TEST_P(CylinderStack, AxiallyTiedBodiesWithHeldInPlaneModesCarryUniaxialStress) {
+  // Frictionless supports at the ends and a frictionless (axial-only) tie between the bodies; no
+  // vertex lies on the axis of the coarse mesh, so each body's in-plane rigid modes are held in the
+  // mean. The uniform uniaxial field u = (nu e x, nu e y, -e (z - z0)) is exact for Q1 and Q2 and
+  // obeys every constraint, so it must come back, with the closed-form ram force E e A.
+  dealii::Triangulation<3> mesh;
+  make(mesh, 0);
+  const ElasticMaterial rock{70e9, 0.25};
+  ElasticBody body(mesh, GetParam(), rock);
+  const double H = 26e-3, e = 1e-4, z0 = -10e-3;
+  dealii::ComponentMask z_only(3, false);
+  z_only.set(2, true);
+  body.add_displacement(stack_bottom_face(0), [](const Point&) { return Vector3(); }, z_only);
+  body.add_displacement(stack_top_face(1), [=](const Point&) { return Vector3({0.0, 0.0, -e * H}); }, z_only);
+  body.tie_component(stack_bottom_face(1), stack_top_face(0), 2);
+  body.hold_in_plane_rigid_modes(stack_bottom_face(0));
+  body.hold_in_plane_rigid_modes(stack_bottom_face(1));
+  body.setup_system();
+  body.assemble_system();
+  body.solve();
+  const auto exact = [=](const Point& x) { return Vector3({0.25 * e * x[0], 0.25 * e * x[1], -e * (x[2] - z0)}); };
+  EXPECT_LT(body.l2_error(exact), 1e-9 * e * H * std::sqrt(body.boundary_area(stack_top_face(1)) * H));
+  const double force = -body.reaction(stack_top_face(1))[2];
+  EXPECT_NEAR(force, rock.E * e * body.boundary_area(stack_top_face(1)), 1e-8 * force);
+}
+
+INSTANTIATE_TEST_SUITE_P(Q1AndQ2, CylinderStack, ::testing::Values(1u, 2u));

@@ -2,12 +2,13 @@
 // frictionless-platen E and nu (mean over the seeds) as the material, and the DEM with the same
 // boundary conditions against them:
 //   frictionless rigid platens and lateral pressure: exact (homogeneous) solutions;
-//   bonded rigid platens and bonded steel platens: no closed form; three refinements give the
+//   bonded rigid platens, bonded and frictionless steel platens: no closed form; three refinements give the
 //     observed order and a Richardson estimate of the discretisation error, which must stay well
 //     below the packing scatter the DEM comparison uses;
 //   DEM glued rigid platens vs continuum bonded (material: the DEM with bilateral platens, the same
 //     end contacts without shear); DEM FEM steel platens (glued) vs continuum bonded
-//     steel platens; DEM FEM steel platens (frictionless) vs the series estimate; DEM Coulomb
+//     steel platens; DEM FEM steel platens (frictionless) vs the continuum contact solution
+//     (separate bodies tied axially; the series estimate reported beside it); DEM Coulomb
 //     platens (mu 0.3) between the frictionless and bonded continua.
 // The tolerance of a DEM-vs-continuum case is the packing scatter: twice the sample standard
 // deviation of the frictionless E (or nu) over the seeds, at least 2% (0.01 for nu).
@@ -15,6 +16,7 @@
 
 #include "verification/continuum_cases.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -122,11 +124,26 @@ void continuum_cases(Suite& suite, Context& ctx) {
   suite.add({"continuum_steel_platens_discretisation_error", "Richardson error estimate of the finest apparent E (relative)",
              0.0, "mesh convergence (3 refinements, observed order " + std::to_string(steel_bonded.order) + ")",
              std::abs(steel_bonded.richardson / steel_bonded.value), 0.25 * tol_E, Judge::absolute}, since(t0));
-  const Converged steel_series = converge([&](unsigned k) {
+  // Frictionless steel platens: the DEM's sliding-platen material between separate FE platens,
+  // tied axially only (the contact solution), and the series estimate beside it.
+  t0 = std::chrono::steady_clock::now();
+  const Converged steel_free = converge([&](unsigned k) {
     verification::ContinuumSpecimen s = base;
     s.refinements = k;
-    return verification::steel_platen_compression(s, steel, verification::PlatenInterface::frictionless_series).E;
+    return verification::steel_platen_compression(s, steel, verification::PlatenInterface::frictionless).E;
   }, 0);
+  verification::ContinuumSpecimen free_fine = base;
+  free_fine.refinements = 2;
+  const auto steel_free_fine = verification::steel_platen_compression(free_fine, steel, verification::PlatenInterface::frictionless);
+  const auto steel_series = verification::steel_platen_compression(free_fine, steel, verification::PlatenInterface::frictionless_series);
+  suite.add({"continuum_steel_frictionless_discretisation_error", "Richardson error estimate of the finest apparent E (relative)",
+             0.0, "mesh convergence (3 refinements, observed order " + std::to_string(steel_free.order) + ")",
+             std::abs(steel_free.richardson / steel_free.value), 0.25 * tol_E, Judge::absolute}, since(t0));
+  suite.add({"continuum_steel_frictionless_interface_compressive", "least interface pressure / mean (finest mesh)", 0.0,
+             "a frictionless contact cannot pull: the axial tie holds only if the pressure stays positive",
+             steel_free_fine.interface_pressure_min / steel_free_fine.interface_pressure_mean, 0.0, Judge::lower_bound});
+  suite.add({"continuum_steel_frictionless_series_estimate", "apparent E (Pa), series estimate (uniform stress, finest mesh)",
+             steel_free_fine.E, "continuum contact solution, same mesh", steel_series.E, 0.0, Judge::info});
 
   // The DEM with the same boundary conditions.
   t0 = std::chrono::steady_clock::now();
@@ -164,8 +181,11 @@ void continuum_cases(Suite& suite, Context& ctx) {
   t0 = std::chrono::steady_clock::now();
   const DemApparent fem_free = dem_apparent(ctx, [](dem::Parameters& q) { q.platens.type = dem::PlatenKind::fem; });
   suite.add({"dem_vs_continuum_steel_platens_frictionless_E", "apparent E (Pa, ram strain), DEM FEM steel platens frictionless",
-             steel_series.value, "continuum series estimate: uniform specimen + platens under uniform pressure" + scatter,
+             steel_free.value, "continuum, specimen sliding on steel platens (contact solution, Richardson-extrapolated)" + scatter,
              fem_free.E, tol_E}, since(t0));
+  suite.add({"dem_vs_continuum_steel_platens_frictionless_nu", "apparent nu (ram strain), boundary mean radial strain",
+             steel_free_fine.nu_hull_mean, "continuum, frictionless steel platens, hull-mean radial strain" + scatter, fem_free.nu,
+             tol_nu, Judge::absolute});
 
   ctx.data["continuum"] = {
       {"material_sliding", {{"E_GPa", base.material.E * 1e-9}, {"nu", base.material.nu}}},
@@ -181,12 +201,14 @@ void continuum_cases(Suite& suite, Context& ctx) {
                  {"dem_E_GPa", coulomb.E * 1e-9}, {"dem_nu", coulomb.nu}},
                 {{"condition", "steel FEM bonded / glued"}, {"continuum_E_GPa", steel_bonded.value * 1e-9},
                  {"continuum_nu", steel_bonded_fine.nu_hull_mean}, {"dem_E_GPa", fem_glued.E * 1e-9}, {"dem_nu", fem_glued.nu}},
-                {{"condition", "steel FEM frictionless (series)"}, {"continuum_E_GPa", steel_series.value * 1e-9},
-                 {"continuum_nu", base.material.nu * steel_series.value / base.material.E}, {"dem_E_GPa", fem_free.E * 1e-9},
-                 {"dem_nu", fem_free.nu}}}}};
+                {{"condition", "steel FEM frictionless"}, {"continuum_E_GPa", steel_free.value * 1e-9},
+                 {"continuum_nu", steel_free_fine.nu_hull_mean}, {"dem_E_GPa", fem_free.E * 1e-9}, {"dem_nu", fem_free.nu}}}},
+      {"steel_frictionless_series_E_GPa", steel_series.E * 1e-9},
+      {"steel_frictionless_interface_pressure_min_over_mean",
+       steel_free_fine.interface_pressure_min / steel_free_fine.interface_pressure_mean}};
   verification::Plot plot{"Apparent E: DEM (seed mean) against the continuum", "case", "apparent E (GPa)", {}};
   verification::PlotSeries cont{"continuum", {0, 1, 3, 4}, {base.material.E * 1e-9, bonded.value * 1e-9,
-                                steel_bonded.value * 1e-9, steel_series.value * 1e-9}};
+                                steel_bonded.value * 1e-9, steel_free.value * 1e-9}};
   cont.markers = true;
   verification::PlotSeries demp{"DEM", {0, 1, 2, 3, 4}, {ctx.E_mean() * 1e-9, glued.E * 1e-9, coulomb.E * 1e-9,
                                 fem_glued.E * 1e-9, fem_free.E * 1e-9}};
@@ -197,7 +219,8 @@ void continuum_cases(Suite& suite, Context& ctx) {
   verification::Plot bulge{"Continuum radial bulge: u_r / (r eps_axial) along the specimen", "z (mm)",
                            "u_r / (r eps_axial)", {}};
   for (const auto& [label, response] : {std::pair<std::string, const verification::ApparentResponse*>{"rigid bonded", &bonded_fine},
-                                        {"steel bonded", &steel_bonded_fine}}) {
+                                        {"steel bonded", &steel_bonded_fine},
+                                        {"steel frictionless", &steel_free_fine}}) {
     verification::PlotSeries series{label, {}, {}};
     nlohmann::json rows = nlohmann::json::array();
     for (const auto& [z, f] : response->bulge) {
@@ -206,8 +229,9 @@ void continuum_cases(Suite& suite, Context& ctx) {
       rows.push_back({z * 1e3, f});
     }
     bulge.series.push_back(series);
-    ctx.data["continuum"]["bulge_" + std::string(label == "rigid bonded" ? "rigid_bonded" : "steel_bonded") +
-                          "_z_mm_vs_ur_over_r_eps"] = rows;
+    std::string key = label;
+    std::replace(key.begin(), key.end(), ' ', '_');
+    ctx.data["continuum"]["bulge_" + key + "_z_mm_vs_ur_over_r_eps"] = rows;
   }
   ctx.plots.push_back({"continuum_bulge", bulge});
 }

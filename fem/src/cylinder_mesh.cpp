@@ -26,6 +26,52 @@ void make_cylinder_mesh(dealii::Triangulation<3>& mesh, const CylinderMeshSpec& 
   mesh.refine_global(s.refinements);
 }
 
+void make_cylinder_stack(dealii::Triangulation<3>& mesh, const std::vector<CylinderMeshSpec>& parts, unsigned refinements) {
+  if (parts.empty()) throw std::invalid_argument("fem: a cylinder stack needs at least one part");
+  std::vector<dealii::Triangulation<3>> coarse(parts.size());
+  std::vector<const dealii::Triangulation<3>*> pointers;
+  unsigned n_vertices = 0;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    if (std::abs(parts[k].radius - parts[0].radius) > 1e-12 * parts[0].radius)
+      throw std::invalid_argument("fem: the parts of a cylinder stack must have one radius");
+    CylinderMeshSpec s = parts[k];
+    s.refinements = 0;
+    make_cylinder_mesh(coarse[k], s);
+    for (const auto& cell : coarse[k].active_cell_iterators()) cell->set_material_id(static_cast<dealii::types::material_id>(k));
+    n_vertices += coarse[k].n_used_vertices();
+    pointers.push_back(&coarse[k]);
+  }
+  // A negative tolerance: no two vertices are "duplicates", so touching parts stay separate bodies.
+  mesh.clear();
+  dealii::GridGenerator::merge_triangulations(pointers, mesh, -1.0, true);
+  if (mesh.n_used_vertices() != n_vertices)
+    throw std::logic_error("fem: merging the cylinder stack joined parts at their shared faces");
+  const double R = parts[0].radius;
+  for (const auto& cell : mesh.active_cell_iterators()) {
+    const CylinderMeshSpec& s = parts[cell->material_id()];
+    const double tol = 1e-9 * (s.z_top - s.z_bottom);
+    for (const auto& face : cell->face_iterators()) {
+      if (!face->at_boundary()) continue;
+      const double z = face->center()[2];
+      if (std::abs(z - s.z_bottom) < tol) {
+        face->set_boundary_id(stack_bottom_face(cell->material_id()));
+        face->set_manifold_id(dealii::numbers::flat_manifold_id);
+      } else if (std::abs(z - s.z_top) < tol) {
+        face->set_boundary_id(stack_top_face(cell->material_id()));
+        face->set_manifold_id(dealii::numbers::flat_manifold_id);
+      } else {
+        for (unsigned v = 0; v < face->n_vertices(); ++v)
+          if (std::abs(std::hypot(face->vertex(v)[0], face->vertex(v)[1]) - R) > 1e-9 * R)
+            throw std::logic_error("fem: a cylinder stack face is neither an end nor on the hull");
+        face->set_boundary_id(hull);
+        face->set_all_manifold_ids(0);
+      }
+    }
+  }
+  mesh.set_manifold(0, dealii::CylindricalManifold<3>(dealii::Tensor<1, 3>({0.0, 0.0, 1.0}), dealii::Point<3>()));
+  mesh.refine_global(refinements);
+}
+
 void write_cylinder_msh(const dealii::Triangulation<3>& mesh, const std::string& file) {
   std::ofstream out(file);
   if (!out) throw std::runtime_error("fem: cannot write mesh file " + file);

@@ -11,6 +11,8 @@
 #include <deal.II/numerics/data_postprocessor.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <algorithm>
+#include <array>
 #include <fstream>
 #include <stdexcept>
 
@@ -92,8 +94,15 @@ double ElasticBody::boundary_area(types::boundary_id id) const {
   return area;
 }
 
-void ElasticBody::add_vertex_constraint(const Point& x, unsigned component, double value) {
-  vertex_constraints_.push_back({x, component, value});
+void ElasticBody::add_vertex_constraint(const Point& x, unsigned component, double value, types::material_id material) {
+  vertex_constraints_.push_back({x, component, value, material});
+}
+
+void ElasticBody::hold_in_plane_rigid_modes(types::boundary_id id) { in_plane_held_.push_back(id); }
+
+void ElasticBody::tie_component(types::boundary_id follower, types::boundary_id leader, unsigned component) {
+  if (component > 2 || follower == leader) throw std::invalid_argument("fem: a tie needs a component 0..2 and two different faces");
+  ties_.push_back({follower, leader, component});
 }
 
 void ElasticBody::make_constraints(bool homogeneous, AffineConstraints<double>& c) const {
@@ -109,6 +118,7 @@ void ElasticBody::make_constraints(bool homogeneous, AffineConstraints<double>& 
   for (const VertexConstraint& v : vertex_constraints_) {
     bool found = false;
     for (const auto& cell : dof_handler_.active_cell_iterators()) {
+      if (v.material != numbers::invalid_material_id && cell->material_id() != v.material) continue;
       for (unsigned k = 0; k < cell->n_vertices() && !found; ++k) {
         if (cell->vertex(k).distance(v.x) > 1e-9 * scale) continue;
         const types::global_dof_index dof = cell->vertex_dof_index(k, v.component);
@@ -122,11 +132,110 @@ void ElasticBody::make_constraints(bool homogeneous, AffineConstraints<double>& 
     }
     if (!found) throw std::runtime_error("fem: no mesh vertex at the constrained point");
   }
+  if (!ties_.empty() || !in_plane_held_.empty()) {
+    std::vector<Point> support(dof_handler_.n_dofs());
+    DoFTools::map_dofs_to_support_points(mapping_, dof_handler_, support);
+    add_ties(c, scale, support);
+    add_in_plane_rigid_mode_constraints(c, support);
+  }
   c.close();
+}
+
+// The dofs of one component on the faces of a boundary, each once.
+std::vector<types::global_dof_index> ElasticBody::face_dofs(types::boundary_id id, unsigned component) const {
+  std::vector<types::global_dof_index> out, dofs(fe_.n_dofs_per_face());
+  std::vector<bool> seen(dof_handler_.n_dofs(), false);
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+    for (const auto& face : cell->face_iterators()) {
+      if (!face->at_boundary() || face->boundary_id() != id) continue;
+      face->get_dof_indices(dofs);
+      for (const auto d : dofs)
+        if (!seen[d] && dof_component_[d] == component) {
+          seen[d] = true;
+          out.push_back(d);
+        }
+    }
+  return out;
+}
+
+// The tie constraints u_follower = u_leader (one component), dof by dof: the two faces carry the
+// same support points because the touching bodies were refined alike from one coarse geometry.
+void ElasticBody::add_ties(AffineConstraints<double>& c, double scale, const std::vector<Point>& support) const {
+  const double tol = 1e-9 * scale;
+  const auto by_x = [&](auto a, auto b) { return support[a][0] < support[b][0]; };
+  for (const Tie& t : ties_) {
+    const auto follower = face_dofs(t.follower, t.component);
+    auto leader = face_dofs(t.leader, t.component);
+    if (follower.empty() || follower.size() != leader.size())
+      throw std::runtime_error("fem: tied faces " + std::to_string(t.follower) + " and " + std::to_string(t.leader) +
+                               " do not carry matching dofs");
+    std::sort(leader.begin(), leader.end(), by_x);  // the partner search is a sweep over a window in x
+    for (const auto f : follower) {
+      const Point& x = support[f];
+      auto j = std::lower_bound(leader.begin(), leader.end(), x[0] - tol,
+                                [&](auto d, double v) { return support[d][0] < v; });
+      types::global_dof_index partner = numbers::invalid_dof_index;
+      for (; j != leader.end() && support[*j][0] <= x[0] + tol; ++j)
+        if (support[*j].distance(x) < tol) {
+          partner = *j;
+          break;
+        }
+      if (partner == numbers::invalid_dof_index)
+        throw std::runtime_error("fem: a dof of tied face " + std::to_string(t.follower) + " has no partner on face " +
+                                 std::to_string(t.leader));
+      if (c.is_constrained(f)) continue;  // held already (a support or a vertex constraint)
+      c.add_line(f);
+      c.add_entry(f, partner, 1.0);
+    }
+  }
+}
+
+// Sum u_x = 0, sum u_y = 0, sum (x u_y - y u_x) = 0 over the face's dofs. Three masters are
+// eliminated: u_x at dof a, u_y at dofs b and c (x_b != x_c). With m the masters and s the rest,
+// the rows read C m + D s = 0, C = [[1, 0, 0], [0, 1, 1], [-y_a, x_b, x_c]]; solved by hand:
+// m_a = -Sx, m_c = (x_b Sy - S3 - y_a Sx) / (x_c - x_b), m_b = -Sy - m_c, where Sx, Sy, S3 are the
+// three sums over the non-masters (S3 = sum x u_y - y u_x).
+void ElasticBody::add_in_plane_rigid_mode_constraints(AffineConstraints<double>& c, const std::vector<Point>& support) const {
+  for (const auto id : in_plane_held_) {
+    const auto ux = face_dofs(id, 0), uy = face_dofs(id, 1);
+    if (ux.size() < 3 || uy.size() != ux.size())
+      throw std::runtime_error("fem: face " + std::to_string(id) + " has too few dofs to hold its rigid modes");
+    const auto a = ux.front(), b = uy.front();
+    auto c_it = std::max_element(uy.begin(), uy.end(),
+                                 [&](auto p, auto q) { return std::abs(support[p][0] - support[b][0]) < std::abs(support[q][0] - support[b][0]); });
+    const auto cc = *c_it;
+    const double xb = support[b][0], xc = support[cc][0], ya = support[a][1];
+    if (!(std::abs(xc - xb) > 0.0)) throw std::runtime_error("fem: face " + std::to_string(id) + " has no extent in x");
+    for (const auto d : {a, b, cc})
+      if (c.is_constrained(d)) throw std::runtime_error("fem: a face with held rigid modes must have free in-plane dofs");
+    // Coefficients of each non-master in Sx, Sy and S3.
+    std::vector<std::pair<types::global_dof_index, std::array<double, 3>>> rest;
+    for (const auto d : ux)
+      if (d != a) rest.push_back({d, {1.0, 0.0, -support[d][1]}});
+    for (const auto d : uy)
+      if (d != b && d != cc) rest.push_back({d, {0.0, 1.0, support[d][0]}});
+    c.add_line(a);
+    c.add_line(cc);
+    c.add_line(b);
+    for (const auto& [d, k] : rest) {
+      const double m_a = -k[0];
+      const double m_c = (xb * k[1] - k[2] - ya * k[0]) / (xc - xb);
+      c.add_entry(a, d, m_a);
+      c.add_entry(cc, d, m_c);
+      c.add_entry(b, d, -k[1] - m_c);
+    }
+  }
 }
 
 void ElasticBody::setup_system() {
   dof_handler_.distribute_dofs(fe_);
+  dof_component_.assign(dof_handler_.n_dofs(), 0);
+  std::vector<types::global_dof_index> dofs(fe_.n_dofs_per_cell());
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    cell->get_dof_indices(dofs);
+    for (unsigned i = 0; i < dofs.size(); ++i)
+      dof_component_[dofs[i]] = static_cast<unsigned char>(fe_.system_to_component_index(i).first);
+  }
   make_constraints(false, constraints_);
   make_constraints(true, homogeneous_constraints_);
   DynamicSparsityPattern dsp(dof_handler_.n_dofs());
@@ -140,13 +249,6 @@ void ElasticBody::setup_system() {
   system_rhs_.reinit(dof_handler_.n_dofs());
   full_rhs_.reinit(dof_handler_.n_dofs());
   solution_.reinit(dof_handler_.n_dofs());
-  dof_component_.assign(dof_handler_.n_dofs(), 0);
-  std::vector<types::global_dof_index> dofs(fe_.n_dofs_per_cell());
-  for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    cell->get_dof_indices(dofs);
-    for (unsigned i = 0; i < dofs.size(); ++i)
-      dof_component_[dofs[i]] = static_cast<unsigned char>(fe_.system_to_component_index(i).first);
-  }
   factored_ = false;
 }
 
@@ -279,6 +381,27 @@ Vector3 ElasticBody::reaction(types::boundary_id id, const dealii::Vector<double
       }
     }
   return sum;
+}
+
+std::vector<double> ElasticBody::normal_traction(types::boundary_id id) const {
+  const QGauss<2> face_quadrature(fe_.degree + 1);
+  FEFaceValues<3> face_values(mapping_, fe_, face_quadrature, update_gradients | update_normal_vectors);
+  const FEValuesExtractors::Vector u(0);
+  std::vector<Tensor<2, 3>> grad(face_quadrature.size());
+  std::vector<double> out;
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+    for (const auto& face : cell->face_iterators()) {
+      if (!face->at_boundary() || face->boundary_id() != id) continue;
+      face_values.reinit(cell, face);
+      face_values[u].get_function_gradients(solution_, grad);
+      const ElasticMaterial& m = material_of(cell->material_id());
+      for (unsigned q = 0; q < face_quadrature.size(); ++q) {
+        const Tensor<2, 3> eps = 0.5 * (grad[q] + transpose(grad[q]));
+        const Tensor<1, 3>& n = face_values.normal_vector(q);
+        out.push_back(m.lambda() * trace(eps) + 2.0 * m.mu() * (n * (eps * n)));
+      }
+    }
+  return out;
 }
 
 Vector3 ElasticBody::applied_traction_resultant(types::boundary_id id) const {

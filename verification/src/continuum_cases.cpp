@@ -25,16 +25,20 @@ fem::CylinderMeshSpec mesh_spec(const ContinuumSpecimen& s) {
 // ring of vertices, then integrated along z with the trapezoid rule (a line integral over the
 // piecewise linear profile).
 double hull_mean_radial(const fem::ElasticBody& body, double z0, double z1,
-                        std::vector<std::pair<double, double>>* profile = nullptr) {
+                        std::vector<std::pair<double, double>>* profile = nullptr,
+                        dealii::types::material_id material = dealii::numbers::invalid_material_id) {
   std::set<unsigned> seen;
   std::map<long, std::pair<double, int>> rings;  // z in nm -> (sum, count)
   for (const auto& cell : body.dof_handler().active_cell_iterators())
     for (const auto& face : cell->face_iterators()) {
+      if (material != dealii::numbers::invalid_material_id && cell->material_id() != material) continue;
       if (!face->at_boundary() || face->boundary_id() != fem::hull) continue;
       for (unsigned v = 0; v < face->n_vertices(); ++v) {
         const fem::Point x = face->vertex(v);
         if (x[2] < z0 - 1e-12 || x[2] > z1 + 1e-12 || !seen.insert(face->vertex_index(v)).second) continue;
-        const fem::Vector3 u = body.displacement_at(x);
+        // The cell's own solution at its vertex (where separate bodies touch, a point lies in both).
+        fem::Vector3 u;
+        for (unsigned c = 0; c < 3; ++c) u[c] = body.solution()[face->vertex_dof_index(v, c)];
         const double rho2 = x[0] * x[0] + x[1] * x[1];
         auto& ring = rings[std::lround(x[2] * 1e9)];
         ring.first += (u[0] * x[0] + u[1] * x[1]) / rho2;
@@ -53,6 +57,59 @@ double hull_mean_radial(const fem::ElasticBody& body, double z0, double z1,
     f_prev = f;
   }
   return integral / (rings.rbegin()->first * 1e-9 - rings.begin()->first * 1e-9);
+}
+
+// The specimen between two steel platens, three bodies of one mesh (make_cylinder_stack) joined
+// at their touching faces by ties: all three displacement components (bonded) or the axial one
+// only (frictionless, with the specimen's in-plane rigid modes then held in the mean).
+ApparentResponse steel_platen_stack(const ContinuumSpecimen& s, const SteelPlatens& platens, bool bonded, double axial_strain) {
+  const double t = platens.thickness, H = s.height, R = s.radius;
+  // Parts: 0 bottom platen, 1 specimen, 2 top platen; coarse cells about R / 2 along z.
+  std::vector<fem::CylinderMeshSpec> parts(3);
+  const double z[4] = {-t, 0.0, H, H + t};
+  for (unsigned k = 0; k < 3; ++k) {
+    parts[k].radius = R;
+    parts[k].z_bottom = z[k];
+    parts[k].z_top = z[k + 1];
+    parts[k].axial_cells = std::max(1u, static_cast<unsigned>(std::lround((z[k + 1] - z[k]) / (0.5 * R))));
+  }
+  if (parts[1].axial_cells % 2 != 0) ++parts[1].axial_cells;  // a vertex ring at mid-height
+  dealii::Triangulation<3> mesh;
+  fem::make_cylinder_stack(mesh, parts, s.refinements);
+  fem::ElasticBody body(mesh, s.degree, s.material);
+  body.set_cell_material(0, platens.material);
+  body.set_cell_material(2, platens.material);
+  const double delta = axial_strain * H;
+  const dealii::ComponentMask all(3, true);
+  const auto bottom_ram = fem::stack_bottom_face(0), top_ram = fem::stack_top_face(2);
+  body.add_displacement(bottom_ram, [](const fem::Point&) { return fem::Vector3(); }, all);
+  body.add_displacement(top_ram, [delta](const fem::Point&) { return fem::Vector3({0.0, 0.0, -delta}); }, all);
+  for (unsigned c = bonded ? 0 : 2; c < 3; ++c) {
+    body.tie_component(fem::stack_bottom_face(1), fem::stack_top_face(0), c);
+    body.tie_component(fem::stack_top_face(1), fem::stack_bottom_face(2), c);
+  }
+  // Sliding ends hold nothing across the axis: the specimen's in-plane translations and spin are
+  // held in the mean over its bottom face, where the axisymmetric solution has none anyway.
+  if (!bonded) body.hold_in_plane_rigid_modes(fem::stack_bottom_face(1));
+  body.setup_system();
+  body.assemble_system();
+  body.solve();
+  ApparentResponse r;
+  r.n_dofs = body.n_dofs();
+  const double force = -body.reaction(top_ram)[2];
+  r.E = force / body.boundary_area(top_ram) / axial_strain;
+  r.nu_hull_mean = hull_mean_radial(body, 0.0, H, &r.bulge, 1) / axial_strain;
+  for (auto& [zz, f] : r.bulge) f /= axial_strain;
+  // Mid-height: the vertex ring there (a point on the circle would lie outside the coarse
+  // polygonal hull).
+  for (const auto& [zz, f] : r.bulge)
+    if (std::abs(zz - 0.5 * H) < 1e-9 * H) r.nu = f;
+  double p_min = 1e300;
+  for (const auto face : {fem::stack_bottom_face(1), fem::stack_top_face(1)})
+    for (const double sn : body.normal_traction(face)) p_min = std::min(p_min, -sn);
+  r.interface_pressure_min = p_min;
+  r.interface_pressure_mean = force / body.boundary_area(fem::stack_top_face(1));
+  return r;
 }
 
 }  // namespace
@@ -123,38 +180,7 @@ ApparentResponse steel_platen_compression(const ContinuumSpecimen& s, const Stee
     r.n_dofs = platen.n_dofs();
     return r;
   }
-  // Specimen and platens in one mesh: coarse axial cells that end on both interfaces.
-  const long unit_t = std::lround(t / 1e-4), unit_h = std::lround(H / 1e-4);
-  const double cell = 1e-4 * static_cast<double>(std::gcd(unit_t, unit_h));
-  if (std::abs(unit_t * 1e-4 - t) > 1e-9 || std::abs(unit_h * 1e-4 - H) > 1e-9 || cell < 0.1 * R)
-    throw std::invalid_argument("steel platens: thickness and height must be multiples of 0.1 mm with a common cell of at least R/10");
-  dealii::Triangulation<3> mesh;
-  fem::CylinderMeshSpec m;
-  m.radius = R;
-  m.z_bottom = -t;
-  m.z_top = H + t;
-  m.axial_cells = static_cast<unsigned>(std::lround((H + 2.0 * t) / cell));
-  m.refinements = s.refinements;
-  fem::make_cylinder_mesh(mesh, m);
-  for (const auto& cell_it : mesh.active_cell_iterators()) {
-    const double z = cell_it->center()[2];
-    cell_it->set_material_id(z < 0.0 || z > H ? 1 : 0);
-  }
-  fem::ElasticBody body(mesh, s.degree, s.material);
-  body.set_cell_material(1, platens.material);
-  const double delta = axial_strain * H;
-  const dealii::ComponentMask all(3, true);
-  body.add_displacement(fem::bottom_face, [](const fem::Point&) { return fem::Vector3(); }, all);
-  body.add_displacement(fem::top_face, [delta](const fem::Point&) { return fem::Vector3({0.0, 0.0, -delta}); }, all);
-  body.setup_system();
-  body.assemble_system();
-  body.solve();
-  r.n_dofs = body.n_dofs();
-  const double force = -body.reaction(fem::top_face)[2];
-  r.E = force / body.boundary_area(fem::top_face) / axial_strain;
-  r.nu_hull_mean = hull_mean_radial(body, 0.0, H, &r.bulge) / axial_strain;
-  for (auto& [z, f] : r.bulge) f /= axial_strain;
-  return r;
+  return steel_platen_stack(s, platens, c == PlatenInterface::bonded, axial_strain);
 }
 
 ApparentResponse hydrostatic_compression(const ContinuumSpecimen& s, double p) {

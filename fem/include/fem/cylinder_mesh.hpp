@@ -7,6 +7,7 @@
 #include <deal.II/grid/tria.h>
 
 #include <string>
+#include <vector>
 
 namespace fem {
 
@@ -21,6 +22,17 @@ struct CylinderMeshSpec {
 };
 
 void make_cylinder_mesh(dealii::Triangulation<3>& mesh, const CylinderMeshSpec& spec);
+
+// Coaxial cylinders of one radius stacked along z (a specimen between two platens), each part its
+// own body: the parts share no vertices, so a face where two meet is boundary of both and the
+// caller couples them with constraints (ElasticBody::tie_component: a frictionless interface).
+// Part k (in the order given, each with its own axial_cells; the radii must agree) gets
+// material_id k, boundary id 2k + 1 on its lowest face and 2k + 2 on its highest, and the hull id
+// 0 with the cylindrical manifold; the stack is refined `refinements` times (the parts'
+// own refinements are ignored).
+void make_cylinder_stack(dealii::Triangulation<3>& mesh, const std::vector<CylinderMeshSpec>& parts, unsigned refinements);
+inline dealii::types::boundary_id stack_bottom_face(unsigned part) { return static_cast<dealii::types::boundary_id>(2 * part + 1); }
+inline dealii::types::boundary_id stack_top_face(unsigned part) { return static_cast<dealii::types::boundary_id>(2 * part + 2); }
 
 // Coarse cylinders as Gmsh files (meshes/): write_cylinder_msh saves a mesh (refinements 0 is what
 // one stores) with its face boundary ids as physical tags (the hull, id 0, is what is left

@@ -59,7 +59,23 @@ public:
   double boundary_area(dealii::types::boundary_id id) const;  // m^2, of the discrete surface
   // A single vertex's displacement component (removes rigid-body modes of a body held by
   // tractions and frictionless supports). Throws if no vertex lies within 1e-9 of `x` (relative).
-  void add_vertex_constraint(const Point& x, unsigned component, double value);
+  // `material`: only a vertex of a cell of that material (where separate bodies touch, one point
+  // is a vertex of each).
+  void add_vertex_constraint(const Point& x, unsigned component, double value,
+                             dealii::types::material_id material = dealii::numbers::invalid_material_id);
+  // Two faces of separate bodies that touch (make_cylinder_stack): each dof of `follower` takes the
+  // `component` of the dof at the same support point of `leader`; the other components stay free.
+  // With the faces' normal as the component this is a frictionless interface that cannot open
+  // (bilateral): exact for a frictionless contact as long as the normal traction there stays
+  // compressive everywhere (normal_traction() says whether it does). Throws unless every dof of
+  // the follower face finds its partner.
+  void tie_component(dealii::types::boundary_id follower, dealii::types::boundary_id leader, unsigned component);
+  // The rigid modes of a body that slides on frictionless supports normal to z (a specimen tied
+  // to its platens by tie_component(.., 2)): over the dofs of face `id`, the mean u_x, the mean
+  // u_y and the mean spin x u_y - y u_x are held at zero. For a load and mesh symmetric about the
+  // axis these means vanish anyway, so the constraints carry no load; unlike vertex constraints
+  // they need no vertex on the axis (a coarse cylinder has none).
+  void hold_in_plane_rigid_modes(dealii::types::boundary_id id);
 
   void setup_system();
   void assemble_system();
@@ -86,6 +102,9 @@ public:
   Vector3 reaction(dealii::types::boundary_id id) const;
   // The same for a displacement field u under extra nodal loads `load` (superposed solutions).
   Vector3 reaction(dealii::types::boundary_id id, const dealii::Vector<double>& u, const dealii::Vector<double>& load) const;
+  // sigma n . n (Pa, tension positive; n the outward normal) at every face quadrature point of a
+  // boundary, from the solution's stress in the cells that own the faces.
+  std::vector<double> normal_traction(dealii::types::boundary_id id) const;
   // Integral of the prescribed tractions over a boundary, N.
   Vector3 applied_traction_resultant(dealii::types::boundary_id id) const;
   // || u_h - u ||_L2 over the body, m.
@@ -94,6 +113,8 @@ public:
 
 private:
   void make_constraints(bool homogeneous, dealii::AffineConstraints<double>& c) const;
+  void add_ties(dealii::AffineConstraints<double>& c, double scale, const std::vector<Point>& support) const;
+  std::vector<dealii::types::global_dof_index> face_dofs(dealii::types::boundary_id id, unsigned component) const;
 
   const dealii::Triangulation<3>& mesh_;
   ElasticMaterial material_;
@@ -117,7 +138,15 @@ private:
     Point x;
     unsigned component;
     double value;
+    dealii::types::material_id material;
   };
+  struct Tie {
+    dealii::types::boundary_id follower, leader;
+    unsigned component;
+  };
+  std::vector<Tie> ties_;
+  std::vector<dealii::types::boundary_id> in_plane_held_;
+  void add_in_plane_rigid_mode_constraints(dealii::AffineConstraints<double>& c, const std::vector<Point>& support) const;
   std::vector<Displacement> displacements_;
   std::vector<Traction> tractions_;
   std::vector<std::pair<dealii::types::boundary_id, double>> pressures_;
