@@ -43,6 +43,20 @@ TEST(Packing, PorosityRadiusRatioOverlapAndEquilibrium) {
   }
 }
 
+TEST(Packing, LooserThanJammedComesToRestQuickly) {
+  // Above the jamming porosity most spheres are rattlers with no net force, which local damping
+  // cannot stop; the quench past 10^4 cycling steps brings them to rest. Measured: 1000 spheres
+  // in the default cylinder at 0.45 take 35500 steps in all with the quench, 116750 without.
+  Parameters p;
+  p.specimen.particles = 1000;
+  p.specimen.porosity = 0.45;
+  PackingReport r;
+  random_packing(p, &r);
+  EXPECT_LT(r.unbalanced_force_ratio, p.specimen.equilibrium_force_ratio);
+  EXPECT_LT(r.max_overlap_ratio, 1e-3);  // loose: nothing is pressed
+  EXPECT_LT(r.steps, 60000);             // 40 x 500 expansion steps, then a few quench periods
+}
+
 TEST(Packing, SameSeedSamePackingBitForBit) {
   const Particles& a = packed();
   const Particles b = random_packing(small_specimen());

@@ -1,7 +1,7 @@
 // Case 6, reported without pass/fail: the particle-size dependence of E and nu (Fig. 14a: mean
-// radii 0.55 to 1.10 mm here, in the same 16 x 32 mm cylinder), one packing per
-// size, frictionless rigid platens; the packing-to-packing scatter at the input size comes from
-// the seeds of the suite. Not run with --quick (the finest packing alone takes minutes).
+// radii 0.44 to 1.13 mm, in the same 16 x 32 mm cylinder), one packing per size, frictionless
+// rigid platens; the packing-to-packing scatter at the input size comes from the seeds of the
+// suite. Not run with --quick (the finest specimen, 10^4 spheres, alone takes minutes).
 #include "suite.hpp"
 
 #include "dem/packing.hpp"
@@ -19,14 +19,13 @@ void size_cases(Suite& suite, Context& ctx) {
   suite.add({"packing_scatter_nu", "sample standard deviation of nu over the seeds", ctx.nu_mean(),
              "mean nu of the seeds (reference column)", ctx.nu_std(), 0.0, Judge::info});
   if (ctx.quick) return;
-  // N for mean radii of about 1.10, 0.89, 0.70 (the default) and 0.55 mm. Fewer, larger spheres
-  // jam at a higher porosity in the same cylinder (more of it is wall layer); the starting
-  // porosities above the input's are where these sizes were found to jam (610 spheres: 0.45,
-  // 1192 and 5071: 0.43, against 0.42 for 2500). Fig. 14a's 0.44 mm (about 10^4 spheres) is left
-  // out: its packing alone takes over ten minutes on two cores.
+  // N for mean radii of about 1.13, 0.89, 0.70 (the default), 0.55 and 0.44 mm: Fig. 14a's range.
+  // Each size is packed as densely as it goes: from the input porosity up in steps of 0.01 until
+  // the packing reaches equilibrium with overlaps below the bound. Fewer, larger spheres need more
+  // (more of the cylinder is wall layer); the finer packings are looser than jammed at the input
+  // porosity and are brought to rest by the packing's quench.
   const double n0 = ctx.p.specimen.particles;
-  const std::vector<double> radius_factor = {1.6, 1.28, 1.0, 0.79};
-  const std::vector<double> extra_porosity = {0.03, 0.01, 0.0, 0.01};
+  const std::vector<double> radius_factor = {1.64, 1.28, 1.0, 0.79, 0.63};
   nlohmann::json rows = nlohmann::json::array();
   verification::PlotSeries e_series{"DEM E", {}, {}};
   e_series.markers = true;
@@ -34,10 +33,7 @@ void size_cases(Suite& suite, Context& ctx) {
     const double k = radius_factor[size];
     const auto t0 = std::chrono::steady_clock::now();
     dem::Parameters p = ctx.p;
-    if (k != 1.0) p.specimen.porosity = std::min(0.70, p.specimen.porosity + extra_porosity[size]);
     p.specimen.particles = static_cast<int>(std::lround(n0 / (k * k * k)));
-    // A packing that still cannot jam with small overlaps is retried at +0.01 steps; the porosity
-    // used is reported.
     dem::Particles packing;
     if (k == 1.0) {
       packing = ctx.specimens.front().packing;
@@ -47,9 +43,9 @@ void size_cases(Suite& suite, Context& ctx) {
           packing = dem::make_specimen(p);
           break;
         } catch (const std::runtime_error& e) {
-          if (attempt == 4) throw;
+          if (attempt == 6 || p.specimen.porosity + 0.01 > 0.70) throw;
           p.specimen.porosity += 0.01;
-          std::cerr << "  size study: " << p.specimen.particles << " spheres do not jam at the porosity asked; retrying at "
+          std::cerr << "  size study: " << p.specimen.particles << " spheres reach no equilibrium with small overlaps at porosity " << p.specimen.porosity - 0.01 << "; retrying at "
                     << p.specimen.porosity << std::endl;
         }
       }

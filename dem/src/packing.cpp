@@ -210,6 +210,15 @@ Particles random_packing(const Parameters& p, PackingReport* report, const Progr
     while (done < max_steps) {
       sim.run(250);
       done += 250;
+      // A packing looser than jammed keeps rattlers: spheres between contacts feel no force, so
+      // local damping (which acts on the net force) cannot stop them and only collisions slow
+      // them. Past the first 10^4 cycling steps every sphere is brought to rest each 5000 steps
+      // (a quench); a jammed packing is in equilibrium long before and is untouched.
+      if (until_equilibrium && done > 10000 && done % 5000 == 0) {
+        Particles& moving = sim.particles();
+        std::fill(moving.velocity.begin(), moving.velocity.end(), Vec3::Zero());
+        std::fill(moving.angular_velocity.begin(), moving.angular_velocity.end(), Vec3::Zero());
+      }
       if (until_equilibrium) {
         rep.unbalanced_force_ratio = sim.unbalanced_force_ratio();
         rep.max_overlap_ratio = max_overlap_ratio(sim);

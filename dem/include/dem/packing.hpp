@@ -6,6 +6,8 @@
 // low-friction DEM cycles inside rigid frictionless walls; cycling continues until equilibrium:
 //   mean unbalanced force / mean contact force < specimen.equilibrium_force_ratio, and
 //   largest overlap / smaller radius < specimen.max_overlap_ratio.
+// Past 10^4 cycling steps all velocities are zeroed every 5000 steps (a quench): in a packing
+// looser than jammed, rattlers between contacts feel no force and local damping cannot stop them.
 // Also a regular face-centred-cubic packing of equal spheres for the closed-form checks, and a plain
 // CSV packing file so one specimen serves many tests.
 #pragma once
