@@ -1,6 +1,7 @@
 # The bonded-sphere engine. Depends on Eigen and OpenMP only (no deal.II in the hot path).
 add_library(dem
   src/contact_list.cpp
+  src/intact_bond_kernel.cpp
   src/measurement.cpp
   src/neighbor_search.cpp
   src/packing.cpp
@@ -21,3 +22,6 @@ add_library(dem_io
 )
 target_link_libraries(dem_io PUBLIC dem yaml-cpp nlohmann_json::nlohmann_json
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+
+# The intact-bond kernel vectorises only if sqrt may not set errno (nothing here reads errno).
+set_source_files_properties(src/intact_bond_kernel.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -1,5 +1,7 @@
 #include "dem/simulation.hpp"
 
+#include "dem/intact_bond_kernel.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -136,8 +138,25 @@ void Simulation::compute_contact_forces() {
   const double overlap_limit = parameters_.integration.overlap_limit;
   bool failed = false, overlapped = false;
 
+  // The fast path first: intact bonds in blocks whose bounds do not depend on the thread count,
+  // so each contact takes the same path (vector body or remainder) however many threads run.
+  const bool kernel = intact_bond_kernel_ && !dashpots;
+  if (kernel) {
+    if (needs_full_law_.size() != c.size()) needs_full_law_.resize(c.size());  // only when the list changes
+    constexpr std::int64_t block = 256;
+    const std::int64_t n_blocks = (nc + block - 1) / block;
+    std::uint8_t* flags = needs_full_law_.data();
+#pragma omp parallel for schedule(static) reduction(|| : overlapped)
+    for (std::int64_t blk = 0; blk < n_blocks; ++blk) {
+      const bool o = intact_bond_forces(s, c, blk * block, std::min(nc, (blk + 1) * block), dt, overlap_limit, flags);
+      overlapped = overlapped || o;
+    }
+  }
+
+  // The full law (contact_law.hpp) for every contact the kernel left.
 #pragma omp parallel for schedule(static) reduction(|| : failed, overlapped)
   for (std::int64_t k = 0; k < nc; ++k) {
+    if (kernel && !needs_full_law_[k]) continue;
     const int ia = c.a[k], ib = c.b[k];
     const Vec3 ab = s.position[ib] - s.position[ia];
     const double d2 = ab.squaredNorm();

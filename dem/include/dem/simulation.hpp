@@ -112,6 +112,10 @@ public:
   // Replaces this simulation's state with a saved one; parameters stay those of the constructor.
   void load_state(StateReader& r);
 
+  // The vectorised fast path for intact bonds (intact_bond_kernel.hpp), on by default; off runs
+  // the full law on every contact (the reference the kernel is tested against, and a benchmark).
+  void set_intact_bond_kernel(bool on) { intact_bond_kernel_ = on; }
+
   const StepTimers& timers() const { return timers_; }
   void reset_timers() { timers_ = StepTimers{}; }
   std::int64_t n_neighbour_rebuilds() const { return n_rebuilds_; }
@@ -151,6 +155,8 @@ private:
   bool non_finite_ = false;
   double max_step_displacement2_ = 0.0;
   double r_min_ = 0.0;
+  bool intact_bond_kernel_ = true;
+  std::vector<std::uint8_t> needs_full_law_;  // per contact, from the kernel
 
   std::vector<FailureEvent> failures_;
   std::int64_t failure_counts_[4] = {0, 0, 0, 0};
