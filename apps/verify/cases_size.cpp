@@ -19,13 +19,13 @@ void size_cases(Suite& suite, Context& ctx) {
   suite.add({"packing_scatter_nu", "sample standard deviation of nu over the seeds", ctx.nu_mean(),
              "mean nu of the seeds (reference column)", ctx.nu_std(), 0.0, Judge::info});
   if (ctx.quick) return;
-  // N for mean radii of about 1.13, 0.89, 0.70 (the default), 0.55 and 0.44 mm: Fig. 14a's range.
+  // N for mean radii of about 1.13, 0.95, 0.70 (the default), 0.56 and 0.44 mm: the five of Fig. 14a.
   // Each size is packed as densely as it goes: from the input porosity up in steps of 0.01 until
   // the packing reaches equilibrium with overlaps below the bound. Fewer, larger spheres need more
   // (more of the cylinder is wall layer); the finer packings are looser than jammed at the input
   // porosity and are brought to rest by the packing's quench.
   const double n0 = ctx.p.specimen.particles;
-  const std::vector<double> radius_factor = {1.64, 1.28, 1.0, 0.79, 0.63};
+  const std::vector<double> radius_factor = {1.64, 1.36, 1.0, 0.80, 0.63};
   nlohmann::json rows = nlohmann::json::array();
   verification::PlotSeries e_series{"DEM E", {}, {}};
   e_series.markers = true;
@@ -67,7 +67,15 @@ void size_cases(Suite& suite, Context& ctx) {
     e_series.y.push_back(r.platen.E * 1e-9);
   }
   ctx.data["size"] = rows;
-  ctx.plots.push_back({"size_dependence", {"Particle size dependence of E (Fig. 14a)", "mean radius (mm)", "E (GPa)", {e_series}}});
+  // Sec. 4.2: "Young's modulus ... decreases from 75.1 to 65.2 GPa as particle size increases from
+  // 0.56 to 1.13 mm"; the ratio compares with the finest-to-coarsest drop here (the E_c differ).
+  const double paper_ratio = 65.2 / 75.1;
+  suite.add({"size_E_coarsest_over_E_0.56mm", "E at the coarsest size / E at 0.56 mm", paper_ratio,
+             "paper Sec. 4.2 / Fig. 14a: 65.2 / 75.1 GPa (1.13 vs 0.56 mm)", e_series.y.front() / e_series.y[3], 0.0,
+             Judge::info});
+  verification::PlotSeries paper{"paper (Sec. 4.2 text)", {0.56, 1.13}, {75.1, 65.2}};
+  paper.markers = true;
+  ctx.plots.push_back({"size_dependence", {"Particle size dependence of E (Fig. 14a)", "mean radius (mm)", "E (GPa)", {e_series, paper}}});
 }
 
 }  // namespace verify
