@@ -30,6 +30,23 @@ Simulation shaken(const Parameters& p, bool kernel, double speed, double spin) {
   return sim;
 }
 
+// The shaken specimen with the given bond strengths (Pa), run `steps` steps with and without the
+// kernel. No local damping: its sign(v) switch turns a round-off difference in a velocity near
+// zero into a force difference of alpha |F|, and the trajectories would part for that reason.
+struct FastAndFull {
+  Simulation fast, full;
+};
+FastAndFull run_both(double tensile_strength, double cohesion, double speed, double spin, int steps) {
+  Parameters p = test_support::small_specimen();
+  p.integration.local_damping = 0.0;
+  p.contact.tensile_strength = tensile_strength;
+  p.contact.cohesion = cohesion;
+  FastAndFull r{shaken(p, true, speed, spin), shaken(p, false, speed, spin)};
+  r.fast.run(steps);
+  r.full.run(steps);
+  return r;
+}
+
 double max_relative_difference(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   double scale = 0.0, worst = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) scale = std::max(scale, b[i].norm());
@@ -40,15 +57,7 @@ double max_relative_difference(const std::vector<Vec3>& a, const std::vector<Vec
 }  // namespace
 
 TEST(IntactBondKernel, FollowsTheFullLawWithoutFailure) {
-  // Without local damping: its sign(v) switch turns a round-off difference in a velocity near
-  // zero into a force difference of alpha |F|, and the trajectories would part for that reason.
-  Parameters p = test_support::small_specimen();
-  p.integration.local_damping = 0.0;
-  p.contact.tensile_strength = 1e12;
-  p.contact.cohesion = 1e12;
-  Simulation fast = shaken(p, true, 1e-3, 1.0), full = shaken(p, false, 1e-3, 1.0);
-  fast.run(500);
-  full.run(500);
+  const auto [fast, full] = run_both(1e12, 1e12, 1e-3, 1.0, 500);
   // The paths differ in the order of a few floating-point operations. Positions agree to
   // round-off (measured 1.2e-15). Forces are K_n (D_eq - d): one ulp of the centre distance d
   // (1.4 mm) is K_n d 1.1e-16 ~ 2e-11 N against contact forces of ~1e-4 N, so forces, and the
@@ -63,13 +72,7 @@ TEST(IntactBondKernel, FollowsTheFullLawWithoutFailure) {
 TEST(IntactBondKernel, HandsFailuresToTheFullLaw) {
   // Weak bonds pulled apart fast: bonds break in tension and in shear during the run, and the
   // broken contacts slide; each failure is the full law's, found by the kernel's strength tests.
-  Parameters p = test_support::small_specimen();
-  p.integration.local_damping = 0.0;
-  p.contact.tensile_strength = 2e6;
-  p.contact.cohesion = 5e6;
-  Simulation fast = shaken(p, true, 0.5, 1.0), full = shaken(p, false, 0.5, 1.0);
-  fast.run(300);
-  full.run(300);
+  const auto [fast, full] = run_both(2e6, 5e6, 0.5, 1.0, 300);
   ASSERT_GT(full.n_failures(FailureMode::tensile), 10);
   ASSERT_GT(full.n_failures(FailureMode::shear), 10);
   EXPECT_EQ(fast.n_failures(FailureMode::tensile), full.n_failures(FailureMode::tensile));
@@ -83,13 +86,7 @@ TEST(IntactBondKernel, HandsFastRotationsToTheFullLaw) {
   // up to 20 m/s turn their normals by up to 4e-4 rad per step, past the kernel's small-angle
   // limits (1e-4 rad): those contacts go to the full law's exact rotations; had the kernel kept them,
   // its series would be off by theta^4 / 24 ~ 2e-6 per step.
-  Parameters p = test_support::small_specimen();
-  p.integration.local_damping = 0.0;
-  p.contact.tensile_strength = 1e12;
-  p.contact.cohesion = 1e12;
-  Simulation fast = shaken(p, true, 20.0, 3e6), full = shaken(p, false, 20.0, 3e6);
-  fast.run(20);
-  full.run(20);
+  const auto [fast, full] = run_both(1e12, 1e12, 20.0, 3e6, 20);
   EXPECT_LT(max_relative_difference(fast.particles().position, full.particles().position), 1e-12);
   EXPECT_LT(max_relative_difference(fast.contacts().shear_displacement, full.contacts().shear_displacement), 1e-9);
   EXPECT_LT(max_relative_difference(fast.particles().angular_velocity, full.particles().angular_velocity), 1e-9);

@@ -211,9 +211,9 @@ void ElasticBody::add_in_plane_rigid_mode_constraints(AffineConstraints<double>&
     // Coefficients of each non-master in Sx, Sy and S3.
     std::vector<std::pair<types::global_dof_index, std::array<double, 3>>> rest;
     for (const auto d : ux)
-      if (d != a) rest.push_back({d, {1.0, 0.0, -support[d][1]}});
+      if (d != a) rest.push_back({d, {{1.0, 0.0, -support[d][1]}}});
     for (const auto d : uy)
-      if (d != b && d != cc) rest.push_back({d, {0.0, 1.0, support[d][0]}});
+      if (d != b && d != cc) rest.push_back({d, {{0.0, 1.0, support[d][0]}}});
     c.add_line(a);
     c.add_line(cc);
     c.add_line(b);
@@ -367,19 +367,9 @@ Vector3 ElasticBody::reaction(types::boundary_id id, const dealii::Vector<double
   full_matrix_.vmult(residual, u);
   residual -= full_rhs_;
   residual -= load;
-  std::vector<bool> seen(u.size(), false);
   Vector3 sum;
-  std::vector<types::global_dof_index> face_dofs(fe_.n_dofs_per_face());
-  for (const auto& cell : dof_handler_.active_cell_iterators())
-    for (const auto& face : cell->face_iterators()) {
-      if (!face->at_boundary() || face->boundary_id() != id) continue;
-      face->get_dof_indices(face_dofs);
-      for (const auto dof : face_dofs) {
-        if (seen[dof]) continue;
-        seen[dof] = true;
-        sum[dof_component_[dof]] += residual[dof];
-      }
-    }
+  for (unsigned c = 0; c < 3; ++c)
+    for (const auto dof : face_dofs(id, c)) sum[c] += residual[dof];
   return sum;
 }
 

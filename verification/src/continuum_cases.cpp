@@ -21,10 +21,11 @@ fem::CylinderMeshSpec mesh_spec(const ContinuumSpecimen& s) {
   return m;
 }
 
-// Mean radial strain u_r / r of the hull over z in [z0, z1]: vertex values averaged around each
-// ring of vertices, then integrated along z with the trapezoid rule (a line integral over the
-// piecewise linear profile).
-double hull_mean_radial(const fem::ElasticBody& body, double z0, double z1,
+// Mean radial strain u_r / r of the hull over z in [z0, z1] over the axial strain: vertex values
+// averaged around each ring of vertices, then integrated along z with the trapezoid rule (a line
+// integral over the piecewise linear profile); `profile` gets the ring values, also over the axial
+// strain.
+double hull_mean_radial(const fem::ElasticBody& body, double z0, double z1, double axial_strain,
                         std::vector<std::pair<double, double>>* profile = nullptr,
                         dealii::types::material_id material = dealii::numbers::invalid_material_id) {
   std::set<unsigned> seen;
@@ -49,7 +50,7 @@ double hull_mean_radial(const fem::ElasticBody& body, double z0, double z1,
   double integral = 0.0, z_prev = 0.0, f_prev = 0.0;
   bool first = true;
   for (const auto& [z_nm, ring] : rings) {
-    const double z = z_nm * 1e-9, f = ring.first / ring.second;
+    const double z = z_nm * 1e-9, f = ring.first / ring.second / axial_strain;
     if (profile) profile->emplace_back(z, f);
     if (!first) integral += 0.5 * (f + f_prev) * (z - z_prev);
     first = false;
@@ -98,8 +99,7 @@ ApparentResponse steel_platen_stack(const ContinuumSpecimen& s, const SteelPlate
   r.n_dofs = body.n_dofs();
   const double force = -body.reaction(top_ram)[2];
   r.E = force / body.boundary_area(top_ram) / axial_strain;
-  r.nu_hull_mean = hull_mean_radial(body, 0.0, H, &r.bulge, 1) / axial_strain;
-  for (auto& [zz, f] : r.bulge) f /= axial_strain;
+  r.nu_hull_mean = hull_mean_radial(body, 0.0, H, axial_strain, &r.bulge, 1);
   // Mid-height: the vertex ring there (a point on the circle would lie outside the coarse
   // polygonal hull).
   for (const auto& [zz, f] : r.bulge)
@@ -145,8 +145,7 @@ ApparentResponse rigid_platen_compression(const ContinuumSpecimen& s, PlatenCond
     const fem::Vector3 side = body.displacement_at(fem::Point(s.radius, 0, 0.5 * s.height));
     r.nu = side[0] / s.radius / axial_strain;
   }
-  r.nu_hull_mean = hull_mean_radial(body, 0.0, s.height, &r.bulge) / axial_strain;
-  for (auto& [z, f] : r.bulge) f /= axial_strain;
+  r.nu_hull_mean = hull_mean_radial(body, 0.0, s.height, axial_strain, &r.bulge);
   return r;
 }
 
