@@ -2,6 +2,7 @@
 add_library(fem
   src/elastic_body.cpp
   src/cylinder_mesh.cpp
+  src/axisymmetric_cylinder.cpp
 )
 deal_ii_setup_target(fem)
 # deal.II's flags (-std=c++17 -O2 ...) stay on this target: the C++20 engine and programs that link

@@ -16,9 +16,20 @@ if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
   exit 0
 fi
+# Known conflicts, named before apt stops with a bare "pkgProblemResolver::Resolve generated breaks":
+# Debian 12's python3-paraview (ParaView's Python) ships its own VTK 9 modules, which conflict with
+# libvtk9-dev; the paraview GUI package coexists with it.
+if [[ " ${missing[*]} " == *" libvtk9-dev "* ]] &&
+   dpkg-query -W -f='${Status}' python3-paraview 2>/dev/null | grep -q "install ok installed"; then
+  echo "install-deps: python3-paraview (installed) conflicts with libvtk9-dev, which rockdem builds against; remove it (apt-get remove python3-paraview) or build on another machine; the paraview package (GUI) can stay" >&2
+  exit 1
+fi
 echo "install-deps: installing ${missing[*]}"
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if ! $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"; then
+  echo "install-deps: apt-get could not install ${missing[*]}; 'apt-get install --no-install-recommends ${missing[*]}' shows apt's reasons (a conflicting package already installed is the usual one)" >&2
+  exit 1
+fi

@@ -10,7 +10,7 @@ set(test_env "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${test_env}")
 
 add_executable(integration_tests test_uniaxial.cpp test_laboratory.cpp test_checkpoint.cpp)
-target_link_libraries(integration_tests PRIVATE dem_io GTest::gtest_main)
+target_link_libraries(integration_tests PRIVATE dem_io verification GTest::gtest_main)
 gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration ENVIRONMENT "${test_env}")
 
 # The command line: bad input gives a one-line error and a non-zero exit, and leaves no summary.
@@ -54,7 +54,7 @@ add_test(NAME cli_resume_not_a_run_dir COMMAND ${rockdem_exe} run --resume ${CMA
 set_tests_properties(cli_resume_not_a_run_dir PROPERTIES PASS_REGULAR_EXPRESSION "rockdem: --resume .*not a run directory")
 
 # The deal.II elasticity (fem/) against closed forms and its convergence order.
-add_executable(fem_tests test_fem_elastic.cpp)
+add_executable(fem_tests test_fem_elastic.cpp test_axisymmetric.cpp)
 target_link_libraries(fem_tests PRIVATE fem GTest::gtest_main)
 gtest_discover_tests(fem_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${test_env}")
 

@@ -36,6 +36,16 @@ if(NOT err MATCHES "resuming from")
 endif()
 file(READ ${OUT}/full/summary.json a)
 file(READ ${OUT}/killed/summary.json b)
+# The resumed summary carries the packing statistics, as the uninterrupted one (not only the file
+# it reloaded), and the same moduli of every definition.
+foreach(path "packing;porosity" "packing;mean_coordination" "packing;max_overlap_ratio" "packing;mean_radius_mm"
+             "moduli;gauge;E_average_GPa" "moduli;platen;E_tangent_50_GPa" "moduli;platen;nu_secant_50" "seating_strain")
+  string(JSON va ERROR_VARIABLE ea GET "${a}" ${path})
+  string(JSON vb ERROR_VARIABLE eb GET "${b}" ${path})
+  if(ea OR eb OR NOT va STREQUAL vb)
+    message(FATAL_ERROR "summary ${path}: uninterrupted '${va}' ${ea}, resumed '${vb}' ${eb}")
+  endif()
+endforeach()
 foreach(key E_GPa E_secant_GPa nu peak_axial_stress_MPa strain_at_peak n_tensile_failures n_shear_failures
             n_bonds_final steps stop_reason crack_initiation_stress_MPa)
   string(JSON va GET "${a}" ${key})

@@ -38,8 +38,11 @@ void expect_same(const TestResult& a, const TestResult& b) {
     EXPECT_EQ(a.history[i].lateral_strain, b.history[i].lateral_strain) << "row " << i;
     EXPECT_EQ(a.history[i].n_tensile, b.history[i].n_tensile) << "row " << i;
   }
-  EXPECT_EQ(a.macro.E_tangent, b.macro.E_tangent);
-  EXPECT_EQ(a.macro.nu, b.macro.nu);
+  EXPECT_EQ(a.macro.platen.E_average, b.macro.platen.E_average);
+  EXPECT_EQ(a.macro.platen.nu_average, b.macro.platen.nu_average);
+  EXPECT_EQ(a.macro.gauge.E_average, b.macro.gauge.E_average);  // the gauge is rebuilt on load
+  EXPECT_EQ(a.macro.gauge.nu_average, b.macro.gauge.nu_average);
+  EXPECT_GT(a.macro.gauge.E_average, 0.0);
   EXPECT_EQ(a.macro.peak_stress, b.macro.peak_stress);
   EXPECT_EQ(a.steps, b.steps);
   EXPECT_EQ(a.n_bonds_final, b.n_bonds_final);

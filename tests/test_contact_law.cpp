@@ -191,3 +191,28 @@ TEST(ContactLaw, ShearFailureAtCohesionPlusFrictionThenResidualSliding) {
   EXPECT_GT(fn_now, 0.0);
   EXPECT_NEAR(fs_n, fn_n * std::tan(phi_r), 1e-9 * fn_n);
 }
+
+// A broken contact whose spheres move apart past the release distance is re-born as a separated
+// candidate (Section 2.1): D_eq = lambda (R_A + R_B) and, with it, K_n = pi E_c D_eq / 4 (Section
+// 4.1). Touching again, the force is that of the new spring from the new D_eq.
+TEST(ContactLaw, ReleasedContactTakesTheSpringsOfItsNewEquilibriumDistance) {
+  const Parameters p = undamped();
+  const double d0 = 2.0 * R;
+  auto sim = pair(p, d0);
+  const double stretch = p.contact.tensile_strength * contact_area(R, R) / kn_of(p, d0);
+  move(*sim, 1, Vec3(2.0 * stretch, 0, 0));  // breaks in tension
+  ASSERT_EQ(sim->n_bonds(), 0u);
+  const double d_new = p.contact.interaction_range * 2.0 * R;
+  move(*sim, 1, Vec3(d_new - d0 + 1e-6, 0, 0));  // beyond lambda (R_A + R_B): released
+  const ContactList& c = sim->contacts();
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c.state[0], BondState::separated);
+  EXPECT_DOUBLE_EQ(c.equilibrium_distance[0], d_new);
+  EXPECT_DOUBLE_EQ(c.kn[0], kn_of(p, d_new));
+  EXPECT_DOUBLE_EQ(c.ks[0], p.contact.ks_kn * kn_of(p, d_new));
+  const double gap = 1e-6;  // come back to d_new - gap: compression of the new spring
+  const double x_now = sim->particles().position[1].x();
+  move(*sim, 1, Vec3(d_new - gap - x_now, 0, 0));
+  EXPECT_NEAR(sim->particles().force[1].x(), kn_of(p, d_new) * gap, 1e-6 * kn_of(p, d_new) * gap);
+  EXPECT_NE(kn_of(p, d_new), kn_of(p, d0));  // the old spring would give another force
+}

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 using namespace verification;
 
 TEST(SteelPlatens, BondedStackWithoutPoissonEffectIsASeriesOfBars) {
@@ -36,14 +38,22 @@ TEST(SteelPlatens, StiffPlatensReproduceBondedRigidPlatens) {
   EXPECT_LT(bonded.nu_hull_mean, 0.25);
 }
 
-TEST(SteelPlatens, SoftPlatensLowerTheApparentModulus) {
+// Softening the platens from 200 to 100 GPa adds compliance in series with the specimen; as bars
+// (uniaxial stress in the platens) it adds (2 t / H) (1 / E_p2 - 1 / E_p1) to 1 / E_app whatever the
+// specimen does, so the specimen's part cancels. The bonded interface and the ram hold the platen
+// faces laterally, which stiffens the platens a little against bars: the measured increment is
+// PRINTED below and must lie within 5% of the bar value.
+TEST(SteelPlatens, SofterPlatensAddTheirSeriesComplianceToTheApparentModulus) {
   ContinuumSpecimen s;
   s.material = {70e9, 0.25};
   s.refinements = 0;
-  const ApparentResponse a = steel_platen_compression(s, {{200e9, 0.3}, 10e-3}, PlatenInterface::bonded);
-  const ApparentResponse b = steel_platen_compression(s, {{100e9, 0.3}, 10e-3}, PlatenInterface::bonded);
-  EXPECT_LT(b.E, a.E);
-  EXPECT_LT(a.E, 70e9 * 1.1);
+  const double t = 10e-3, H = 32e-3;
+  const ApparentResponse a = steel_platen_compression(s, {{200e9, 0.3}, t}, PlatenInterface::bonded);
+  const ApparentResponse b = steel_platen_compression(s, {{100e9, 0.3}, t}, PlatenInterface::bonded);
+  const double bars = 2.0 * t / H * (1.0 / 100e9 - 1.0 / 200e9);
+  const double measured = 1.0 / b.E - 1.0 / a.E;
+  std::printf("compliance increment %.6g 1/Pa, bars %.6g 1/Pa, ratio %.5f\n", measured, bars, measured / bars);
+  EXPECT_NEAR(measured / bars, 1.0, 0.05);
 }
 
 TEST(RigidPlatens, BulgeProfileIsFlatWithoutFrictionAndPinnedAtBondedEnds) {

@@ -4,10 +4,13 @@
 #include "small_specimen.hpp"
 #include "dem/membrane.hpp"
 #include "dem/packing.hpp"
+#include "verification/elastic_probe.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+
+#include <cstdio>
 
 using namespace dem;
 using test_support::small_specimen;
@@ -24,23 +27,34 @@ const Particles& default_packing() {
 
 }  // namespace
 
-TEST(Membrane, ForceMagnitudesSumToPressureTimesLateralAreaWithoutTorque) {
+// Eq. 6 sphere by sphere: F_i = pi R_i^2 A_b / (sum_j pi R_j^2) p, radial and inward, at the centre.
+TEST(Membrane, EachBoundarySphereCarriesItsEq6ForceRadiallyInward) {
   const Parameters p = small_specimen();
   auto sim = make_bonded_simulation(packing(), p);
-  const double area = 2.0 * pi * 4e-3 * 16e-3;
-  auto m = std::make_shared<Membrane>(10e6, area, 50, false);
-  sim->add_hook(m);
-  sim->step();
+  const double area = 2.0 * pi * 4e-3 * 16e-3, pressure = 10e6;
+  auto m = std::make_shared<Membrane>(pressure, area, 50, false);
+  Particles& s = sim->particles();
+  for (auto& f : s.force) f.setZero();
+  m->apply(*sim);
   ASSERT_GT(m->boundary().size(), 50u);
-  EXPECT_NEAR(m->force_magnitude_sum(), 10e6 * area, 1e-12 * 10e6 * area);  // Eq. 6 summed
-  EXPECT_LT(std::abs(m->axial_torque()), 1e-12 * 10e6 * area * 4e-3);
+  double projected = 0.0;
+  for (const std::int32_t i : m->boundary()) projected += pi * s.radius[i] * s.radius[i];
+  std::vector<char> on(s.size(), 0);
+  for (const std::int32_t i : m->boundary()) {
+    on[i] = 1;
+    const Vec3& x = s.position[i];
+    const double rho = std::hypot(x.x(), x.y());
+    const double f = pi * s.radius[i] * s.radius[i] * area / projected * pressure;
+    const Vec3 expected(-f * x.x() / rho, -f * x.y() / rho, 0.0);
+    EXPECT_LT((s.force[i] - expected).norm(), 1e-12 * f) << "sphere " << i;
+    // Every boundary sphere is near the lateral surface.
+    EXPECT_GT(rho + s.radius[i], 4e-3 - 4.0 * 0.7e-3);
+  }
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (!on[i]) EXPECT_EQ(s.force[i].norm(), 0.0) << "interior sphere " << i;
+  EXPECT_LT(std::abs(m->axial_torque()), 1e-12 * pressure * area * 4e-3);  // radial forces: no torque
   // Radial forces nearly balance over the whole surface; the rest is the packing's asymmetry.
   EXPECT_LT(m->net_force().norm(), 0.05 * m->force_magnitude_sum());
-  // Every boundary sphere is near the lateral surface.
-  for (const std::int32_t i : m->boundary()) {
-    const Vec3& x = sim->particles().position[i];
-    EXPECT_GT(std::hypot(x.x(), x.y()) + sim->particles().radius[i], 4e-3 - 4.0 * 0.7e-3);
-  }
 }
 
 TEST(Hydrostatic, ConfinementGivesEqualPrincipalStressesAndBalancedPlatens) {
@@ -108,7 +122,13 @@ TEST(Incremental, EveryAcceptedIncrementHasBalancedPlatens) {
     EXPECT_LT(std::abs(row.stress_top - row.stress_bottom), 0.01 * std::abs(mean)) << "step " << row.step;
   }
   EXPECT_EQ(rows, r.increments);
-  EXPECT_GT(r.macro.E_tangent, 20e9);
+  // Incremental loading holds each increment to balance: its slope is the equilibrium response,
+  // the probe's increment between equilibria at 1e-3 and 2e-3 (past this specimen's seating).
+  const verification::ElasticProbeResult probe = verification::elastic_compression(packing(), p);
+  std::printf("incremental gauge E %.4g GPa nu %.4f, probe gauge E %.4g GPa nu %.4f\n", r.macro.gauge.E_average * 1e-9,
+              r.macro.gauge.nu_average, probe.gauge.E * 1e-9, probe.gauge.nu);
+  EXPECT_NEAR(r.macro.gauge.E_average / probe.gauge.E, 1.0, 0.03);
+  EXPECT_NEAR(r.macro.gauge.nu_average, probe.gauge.nu, 0.03);
 }
 
 TEST(Triaxial, ConfinementRaisesStrength) {
@@ -121,7 +141,14 @@ TEST(Triaxial, ConfinementRaisesStrength) {
   const TestResult rt = run_laboratory_test(*b, p);
   EXPECT_GT(rt.confinement_steps, 0);
   EXPECT_GT(rt.peak_deviator, ru.macro.peak_stress);  // pressure-dependent strength (Fig. 11)
-  EXPECT_NEAR(rt.macro.peak_stress - rt.peak_deviator, 20e6, 1.0);
+  // Sec. 4.2, Fig. 12: "all curves have the same slope (Young's modulus)": the bonds are linear
+  // springs, so confinement does not change the elastic response (internal gauge, no seating).
+  // Compared at one deviator level, 10-30 MPa, below the first failures of either test.
+  const double eu = test_support::gauge_modulus_between(ru, 10e6, 30e6);
+  const double et = test_support::gauge_modulus_between(rt, 10e6, 30e6);
+  std::printf("gauge E at 10-30 MPa: uniaxial %.4g GPa, triaxial 20 MPa %.4g GPa (40-60%% of peak: %.4g, %.4g)\n",
+              eu * 1e-9, et * 1e-9, ru.macro.gauge.E_average * 1e-9, rt.macro.gauge.E_average * 1e-9);
+  EXPECT_NEAR(et / eu, 1.0, 0.05);
   EXPECT_GT(rt.membrane_gained + rt.membrane_lost, 0);  // the boundary set follows the bulging
 }
 
@@ -131,8 +158,20 @@ TEST(Tension, GluedPlatensFailTheSpecimenByTensileBreaks) {
   auto sim = make_bonded_simulation(packing(), p);
   const TestResult r = run_laboratory_test(*sim, p);
   EXPECT_EQ(r.stop_reason, "post_peak");
-  EXPECT_GT(r.tensile_strength, 1e6);
-  EXPECT_LT(r.tensile_strength, 34.2e6);  // below the contact strength T
+  // Eq. 1 is the same spring in tension and compression: before failure the gauge modulus in
+  // tension is the one in compression, here against compression of the same specimen between the
+  // same glued platens (only separated pairs that touch, in compression, and rotations break the
+  // symmetry).
+  Parameters c = small_specimen();
+  c.platens.interface = PlatenParameters::Interface::glued;
+  auto sc = make_bonded_simulation(packing(), c);
+  const TestResult rc = run_laboratory_test(*sc, c);
+  // Compared at one stress level, 4-12 MPa (half the tensile strength at most).
+  const double et = test_support::gauge_modulus_between(r, 4e6, 12e6);
+  const double ec = test_support::gauge_modulus_between(rc, 4e6, 12e6);
+  std::printf("gauge E at 4-12 MPa: tension %.4g GPa, compression %.4g GPa; tensile strength %.4g MPa\n", et * 1e-9,
+              ec * 1e-9, r.tensile_strength * 1e-6);
+  EXPECT_NEAR(et / ec, 1.0, 0.05);
   EXPECT_GT(sim->n_failures(FailureMode::tensile), 10 * std::max<std::int64_t>(1, sim->n_failures(FailureMode::shear)));
 }
 
@@ -144,7 +183,17 @@ TEST(Triaxial, ServoWallKeepsTheConfinementDuringAxialLoading) {
   p.test.max_strain = 3e-3;
   auto sim = make_bonded_simulation(packing(), p);
   const TestResult r = run_laboratory_test(*sim, p);
-  EXPECT_GT(r.peak_deviator, 50e6);
+  // The servo wall holds the same lateral stress as the membrane: the elastic response under the
+  // deviator is the same (gauge E), the boundary differs only in how it lets the surface move.
+  Parameters q = p;
+  q.test.lateral_boundary = LateralBoundary::membrane;
+  auto sm = make_bonded_simulation(packing(), q);
+  const TestResult rm = run_laboratory_test(*sm, q);
+  const double ew = test_support::gauge_modulus_between(r, 10e6, 30e6);
+  const double em = test_support::gauge_modulus_between(rm, 10e6, 30e6);
+  std::printf("gauge E at 10-30 MPa: servo wall %.4g GPa, membrane %.4g GPa (40-60%% of peak: %.4g, %.4g)\n", ew * 1e-9,
+              em * 1e-9, r.macro.gauge.E_average * 1e-9, rm.macro.gauge.E_average * 1e-9);
+  EXPECT_NEAR(ew / em, 1.0, 0.05);
   const Wall& wall = sim->walls().back();
   const double h = sim->walls()[1].point.z() - sim->walls()[0].point.z();
   EXPECT_NEAR(wall.normal_force_sum / (2.0 * pi * wall.radius * h) / 20e6, 1.0, 0.05);

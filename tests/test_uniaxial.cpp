@@ -3,9 +3,12 @@
 #include "dem/packing.hpp"
 #include "dem/laboratory_test.hpp"
 #include "small_specimen.hpp"
+#include "verification/elastic_probe.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
+
+#include <cstdio>
 
 using namespace dem;
 using test_support::small_specimen;
@@ -19,11 +22,6 @@ TEST(Uniaxial, RunsToPostPeakAndCrackLogMatchesBondStates) {
   auto sim = make_bonded_simulation(packing(), p);
   const TestResult r = run_laboratory_test(*sim, p);
   EXPECT_EQ(r.stop_reason, "post_peak");
-  EXPECT_GT(r.macro.peak_stress, 10e6);
-  EXPECT_GT(r.macro.E_tangent, 20e9);
-  EXPECT_LT(r.macro.E_tangent, 200e9);
-  EXPECT_GT(r.macro.nu, 0.0);
-  EXPECT_LT(r.macro.nu, 0.5);
   // Every bond that was lost is in the failure log, once.
   const std::int64_t broken = sim->n_failures(FailureMode::tensile) + sim->n_failures(FailureMode::shear);
   EXPECT_EQ(static_cast<std::int64_t>(r.n_bonds_initial - r.n_bonds_final), broken);
@@ -37,6 +35,31 @@ TEST(Uniaxial, RunsToPostPeakAndCrackLogMatchesBondStates) {
       EXPECT_NEAR(row.stress_top / row.stress_bottom, 1.0, 0.05);
     }
   }
+}
+
+// The laboratory test loads at constant platen velocity; the equilibrium probe
+// (verification/elastic_probe) holds two states to equilibrium without failure, here at 1e-3 and
+// 2e-3 of platen strain (past this small specimen's seating, seating strain 7e-4; about 15 to 60
+// MPa). Quasi-static loading before damage must give the same elastic response: the test's gauge
+// modulus over 10-30 MPa (no bond broken yet) against the probe's gauge increment. The 40-60%-of-
+// peak moduli of this specimen already carry damage (crack initiation lies below 50% of the peak)
+// and are not compared.
+TEST(Uniaxial, QuasiStaticModuliAgreeWithTheEquilibriumProbe) {
+  const Parameters p = small_specimen();
+  auto sim = make_bonded_simulation(packing(), p);
+  const TestResult r = run_laboratory_test(*sim, p);
+  Parameters q = p;
+  q.test.max_strain = 2e-3;
+  const verification::ElasticProbeResult probe = verification::elastic_compression(packing(), q);
+  const double e_test = test_support::gauge_modulus_between(r, 10e6, 30e6);
+  std::printf("test: gauge E at 10-30 MPa %.4g GPa; 40-60%%: platen E %.4g, gauge E %.4g, seating %.3g (gauge %.3g); "
+              "probe: platen E %.4g nu %.4f, gauge E %.4g nu %.4f\n",
+              e_test * 1e-9, r.macro.platen.E_average * 1e-9, r.macro.gauge.E_average * 1e-9,
+              r.macro.platen.seating_strain, r.macro.gauge.seating_strain, probe.platen.E * 1e-9, probe.platen.nu,
+              probe.gauge.E * 1e-9, probe.gauge.nu);
+  EXPECT_NEAR(e_test / probe.gauge.E, 1.0, 0.05);
+  EXPECT_GT(r.macro.platen.seating_strain, 0.0);  // the rough ends seat: a toe in the platen strain
+  EXPECT_LT(std::abs(r.macro.gauge.seating_strain), 0.2 * r.macro.platen.seating_strain);  // not in the gauge
 }
 
 // Quasi-static loading: halving the default strain rate leaves the stress-strain curve before

@@ -126,7 +126,7 @@ public:
     {
       std::ofstream f(tmp, std::ios::binary);
       dem::StateWriter w(f);
-      w.tag("rockdem checkpoint v2");  // v2: walls carry glue_shear (platens.interface)
+      w.tag("rockdem checkpoint v3");  // v2: walls carry glue_shear; v3: history rows carry the gauge
       w.value(fingerprint_);
       w.value(frame_);
       w.value(static_cast<std::uint64_t>(pvd_.entries().size()));
@@ -146,7 +146,7 @@ public:
     if (!fs::exists(file)) return false;
     std::ifstream f(file, std::ios::binary);
     dem::StateReader r(f);
-    r.tag("rockdem checkpoint v2");
+    r.tag("rockdem checkpoint v3");
     std::string fingerprint;
     r.value(fingerprint);
     if (fingerprint != fingerprint_)
@@ -201,6 +201,23 @@ json platens_json(const dem::Parameters& p, const std::vector<std::shared_ptr<co
   j["coupling_update_s"] = update;
   j["ram_balance_relative"] = balance;
   return j;
+}
+
+json moduli_json(const dem::Moduli& m) {
+  return {{"E_tangent_50_GPa", m.E_tangent_50 * 1e-9}, {"E_average_GPa", m.E_average * 1e-9},
+          {"E_secant_50_GPa", m.E_secant_50 * 1e-9},   {"nu_tangent_50", m.nu_tangent_50},
+          {"nu_average", m.nu_average},                {"nu_secant_50", m.nu_secant_50},
+          {"seating_strain", m.seating_strain}};
+}
+
+// What each modulus in summary.json means (dem/measurement.hpp), written beside the numbers.
+json moduli_definitions() {
+  return {{"tangent_50", "least-squares slope over 45-55% of the peak (deviator in triaxial tests) on the first rise"},
+          {"average", "least-squares slope over 40-60% of the peak on the first rise (E_GPa and nu are these, platen)"},
+          {"secant_50", "stress / strain at 50% of the peak, strains from the start of axial loading"},
+          {"seating_strain", "axial-strain intercept of the average line: the strain lost to the toe"},
+          {"platen", "axial: platen approach / height; lateral: boundary spheres' radial displacement over their radial position"},
+          {"gauge", "axial: distance change of two sphere planes at mid-height -+ gauge_length_mm / 2; lateral: boundary spheres between them"}};
 }
 
 // A failed run must not look like a result: its files move to DIR/failed_run with the reason.
@@ -320,9 +337,14 @@ int run(const CommonOptions& o_in) {
       {"increments", r.increments},
       {"unbalanced_increments", r.unbalanced_increments},
       {"platens", platens_json(p, platens)},
-      {"E_GPa", m.E_tangent * 1e-9},
-      {"E_secant_GPa", m.E_secant * 1e-9},
-      {"nu", m.nu},
+      {"E_GPa", m.platen.E_average * 1e-9},
+      {"E_secant_GPa", m.platen.E_secant_50 * 1e-9},
+      {"nu", m.platen.nu_average},
+      {"seating_strain", m.platen.seating_strain},
+      {"moduli", {{"definitions", moduli_definitions()},
+                  {"platen", moduli_json(m.platen)},
+                  {"gauge", moduli_json(m.gauge)},
+                  {"gauge_length_mm", r.gauge_length * 1e3}}},
       {"peak_axial_stress_MPa", m.peak_stress * 1e-6},
       {"strain_at_peak", m.strain_at_peak},
       {"crack_initiation_stress_MPa", r.crack_initiation_stress * 1e-6},
@@ -354,8 +376,10 @@ int run(const CommonOptions& o_in) {
     std::cout << "tensile strength " << r.tensile_strength * 1e-6 << " MPa; ";
   else if (p.test.type == dem::TestKind::triaxial)
     std::cout << "p " << r.confining_pressure * 1e-6 << " MPa, peak deviator " << r.peak_deviator * 1e-6 << " MPa; ";
-  std::cout << "E " << m.E_tangent * 1e-9 << " GPa (secant "
-            << m.E_secant * 1e-9 << "), nu " << m.nu << ", peak " << m.peak_stress * 1e-6 << " MPa at strain "
+  std::cout << "E " << m.platen.E_average * 1e-9 << " GPa (40-60% of peak, platen strain; gauge "
+            << m.gauge.E_average * 1e-9 << ", secant at 50% " << m.platen.E_secant_50 * 1e-9 << "), nu "
+            << m.platen.nu_average << " (gauge " << m.gauge.nu_average << "), seating strain "
+            << m.platen.seating_strain << ", peak " << m.peak_stress * 1e-6 << " MPa at strain "
             << m.strain_at_peak << "; " << sim->n_failures(dem::FailureMode::tensile) << " tensile, "
             << sim->n_failures(dem::FailureMode::shear) << " shear failures; " << r.steps << " steps in "
             << r.wall_s << " s (" << r.stop_reason << ")\n"

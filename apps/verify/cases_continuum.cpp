@@ -14,6 +14,7 @@
 // deviation of the frictionless E (or nu) over the seeds, at least 2% (0.01 for nu).
 #include "suite.hpp"
 
+#include "fem/axisymmetric_cylinder.hpp"
 #include "verification/continuum_cases.hpp"
 
 #include <algorithm>
@@ -110,6 +111,32 @@ void continuum_cases(Suite& suite, Context& ctx) {
              std::abs(bonded.richardson / bonded.value), 0.25 * tol_E, Judge::absolute}, since(t0));
   suite.add({"continuum_bonded_platens_end_restraint", "apparent E / E (end restraint stiffens)", 1.0,
              "frictionless value: a lower bound", bonded.value / held.material.E, 0.0, Judge::lower_bound});
+  // The same problem solved independently (issue 10, item 10): axisymmetric (r, z) elements on
+  // meshes graded at the platen edges (fem/axisymmetric_cylinder: 3 levels, 2 to 5 extra edge
+  // refinements), whose own Richardson estimate is orders smaller. The 3D extrapolated value must
+  // agree with it within the 3D Richardson estimate plus the axisymmetric one; the true error of
+  // the finest 3D mesh is reported beside its estimate.
+  t0 = std::chrono::steady_clock::now();
+  const Converged axisymmetric = converge([&](unsigned k) {
+    fem::AxisymmetricCylinderProblem a;
+    a.radius = held.radius;
+    a.height = held.height;
+    a.E = held.material.E;
+    a.nu = held.material.nu;
+    a.global_refinements = 3 + k;
+    a.edge_refinements = 3 + k;
+    return fem::solve_axisymmetric_cylinder(a).apparent_modulus;
+  }, 0);
+  const double tol_axi = std::abs(bonded.richardson / bonded.value) + std::abs(axisymmetric.richardson / axisymmetric.value);
+  suite.add({"continuum_bonded_platens_E_axisymmetric_check",
+             "3D Richardson-extrapolated apparent E (Pa) against the axisymmetric solution", axisymmetric.value,
+             "deal.II axisymmetric (r, z), graded at the platen edges, Richardson over 3 levels (order " +
+                 std::to_string(axisymmetric.order) + "); tolerance: both Richardson estimates",
+             bonded.value, tol_axi}, since(t0));
+  suite.add({"continuum_bonded_platens_true_error_of_finest_3d", "|E_3D finest - E_axisymmetric| / E_axisymmetric",
+             std::abs(bonded.richardson / bonded.value),
+             "reference column: the 3D Richardson estimate of the same error", std::abs(bonded_fine.E / axisymmetric.value - 1.0),
+             0.0, Judge::info});
 
   const verification::SteelPlatens steel{{ctx.p.platens.E, ctx.p.platens.nu}, ctx.p.platens.thickness};
   t0 = std::chrono::steady_clock::now();

@@ -1,6 +1,7 @@
 #include "report.hpp"
 
 #include "dem/input.hpp"
+#include "verification/elastic_probe.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -33,6 +34,18 @@ void write_atomically(const fs::path& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
+// What the elastic probes changed of the input (elastic_probe_parameters), so a reader of
+// report.json sees the strain and rate the E and nu were measured at.
+json elastic_probe_inputs(const dem::Parameters& input) {
+  const dem::Parameters q = verification::elastic_probe_parameters(input);
+  return {{"test.max_strain", q.test.max_strain},
+          {"test.strain_rate_per_s", q.test.strain_rate},
+          {"seating_strain_before_state_A", 0.5 * q.test.max_strain},
+          {"bond_strengths", "lifted out of reach (no failure; Sec. 4.1)"},
+          {"equilibrium_unbalanced_force_ratio", 1e-4},
+          {"platen_balance_relative", 1e-3}};
+}
+
 }  // namespace
 
 void write_reports(const std::string& dir, const std::string& suite_name, const Suite& suite, const Context& ctx,
@@ -51,6 +64,7 @@ void write_reports(const std::string& dir, const std::string& suite_name, const 
                      {"axial_stress_MPa", s.frictionless.axial_stress * 1e-6}, {"wall_s", s.frictionless.wall_s}});
   const json report = {{"suite", suite_name}, {"quick", ctx.quick}, {"cases", cases}, {"n_failed", failed},
                        {"wall_s", wall_s}, {"inputs", json::parse(dem::parameters_as_json(ctx.p))},
+                       {"elastic_probe_inputs", elastic_probe_inputs(ctx.p)},
                        {"specimens", seeds}, {"data", ctx.data}};
   std::ostringstream js;
   js << std::setw(2) << report << "\n";

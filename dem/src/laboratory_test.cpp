@@ -61,6 +61,7 @@ void result_io(IO& io, R& r) {
   io.value(r.wall_s);
   io.value(r.time_step);
   io.value(r.height0);
+  io.value(r.gauge_length);
   io.value(r.area0);
   io.value(r.n_particles);
   io.value(r.n_bonds_initial);
@@ -156,7 +157,8 @@ const std::vector<std::int32_t>& LaboratoryTest::lateral_boundary() const {
 
 // Fills a history row; the height `strain_ref_height` and the reference positions define the strains.
 static HistoryRow sample_row(const Simulation& sim, std::size_t top, std::size_t bottom, double area0, double radius,
-                      int stage, double pressure, double strain_ref_height, const std::vector<std::int32_t>& boundary) {
+                             int stage, double pressure, double strain_ref_height,
+                             const std::vector<std::int32_t>& boundary, const AxialGauge& gauge) {
   const std::vector<Wall>& w = sim.walls();
   const Particles& s = sim.particles();
   HistoryRow row;
@@ -168,8 +170,10 @@ static HistoryRow sample_row(const Simulation& sim, std::size_t top, std::size_t
   row.axial_strain = (strain_ref_height - h) / strain_ref_height;
   row.stress_top = w[top].force_on_wall.z() / area0;
   row.stress_bottom = -w[bottom].force_on_wall.z() / area0;
-  row.lateral_strain = lateral_strain(s, boundary, radius);
+  row.lateral_strain = lateral_strain(s, boundary);
   row.volumetric_strain = row.axial_strain - 2.0 * row.lateral_strain;
+  row.gauge_axial_strain = gauge_axial_strain(s, gauge);
+  row.gauge_lateral_strain = lateral_strain(s, boundary, gauge.z_lower, gauge.z_upper);
   const double r_now = radius * (1.0 + row.lateral_strain);
   static thread_local std::vector<char> everyone;
   everyone.assign(s.size(), 1);
@@ -234,7 +238,7 @@ void LaboratoryTest::confine(TestObserver* observer) {
     w[bottom_].velocity = Vec3(0, 0, gain * (pk - s_bot));
     sim_.step();
     if (k % interval != 0) continue;
-    const HistoryRow row = sample_row(sim_, top_, bottom_, area0_, radius_, 0, pk, g.h0, lateral_boundary());
+    const HistoryRow row = sample_row(sim_, top_, bottom_, area0_, radius_, 0, pk, g.h0, lateral_boundary(), gauge_);
     r.history.push_back(row);
     if (observer) observer->on_sample(sim_, row, std::min(1.0, static_cast<double>(k) / ramp) * 0.1);
     if (k >= ramp) {
@@ -271,9 +275,11 @@ void LaboratoryTest::begin_axial() {
   Progress& g = progress_;
   Particles& s = sim_.particles();
   s.reference_position = s.position;
+  gauge_ = axial_gauge(s, 0.5);
   g.stage = 1;
   g.h0 = gap_between(sim_, top_, bottom_);
   result_.height0 = g.h0;
+  result_.gauge_length = gauge_.length;
   if (!membrane_) g.fixed_boundary = lateral_boundary_particles(s, radius_);
   g.bonds0 = static_cast<std::int64_t>(sim_.n_bonds());
   g.failures0 = sim_.n_failures(FailureMode::tensile) + sim_.n_failures(FailureMode::shear);
@@ -329,10 +335,11 @@ void LaboratoryTest::load_axially(TestObserver* observer) {
     if (strain >= p_.test.max_strain) stop = "max_strain";
     if (!incremental && k % interval != 0 && stop.empty()) continue;
 
-    const HistoryRow row = sample_row(sim_, top_, bottom_, area0_, radius_, 1, pressure, g.h0, lateral_boundary());
+    const HistoryRow row = sample_row(sim_, top_, bottom_, area0_, radius_, 1, pressure, g.h0, lateral_boundary(), gauge_);
     r.history.push_back(row);
     const double stress = sign * 0.5 * (row.stress_top + row.stress_bottom);  // loading stress, positive
-    g.curve.push_back({strain, stress - (tension ? 0.0 : pressure), sign * row.lateral_strain});
+    g.curve.push_back({strain, stress - (tension ? 0.0 : pressure), sign * row.lateral_strain,
+                       sign * row.gauge_axial_strain, sign * row.gauge_lateral_strain});
     const std::int64_t broken = row.n_tensile + row.n_shear - g.failures0;
     if (r.crack_initiation_stress == 0.0 && broken >= ci_threshold) r.crack_initiation_stress = stress;
     if (stress > g.peak) {
@@ -391,7 +398,7 @@ TestResult LaboratoryTest::run(TestObserver* observer) {
 }
 
 void LaboratoryTest::save_state(StateWriter& w) const {
-  w.tag("rockdem laboratory test v1");
+  w.tag("rockdem laboratory test v2");
   TestResult r = result_;
   r.wall_s = wall_s_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start_).count();
   result_io(w, r);
@@ -402,7 +409,7 @@ void LaboratoryTest::save_state(StateWriter& w) const {
 }
 
 void LaboratoryTest::load_state(StateReader& r) {
-  r.tag("rockdem laboratory test v1");
+  r.tag("rockdem laboratory test v2");
   result_io(r, result_);
   progress_io(r, progress_);
   bool has_membrane = false;
@@ -411,6 +418,8 @@ void LaboratoryTest::load_state(StateReader& r) {
     throw std::runtime_error("checkpoint: it was written by a test with another lateral boundary");
   if (membrane_) membrane_->load_state(r);
   sim_.load_state(r);
+  // The gauge is a function of the reference positions, which the simulation state carries.
+  if (progress_.stage >= 1) gauge_ = axial_gauge(sim_.particles(), 0.5);
   wall_s_before_ = result_.wall_s;
   resumed_ = true;
 }

@@ -124,7 +124,8 @@ void write_history_csv(const std::filesystem::path& path, const std::vector<Hist
   if (!out) throw std::runtime_error("cannot write '" + path.string() + "'");
   out << "stage,step,time_s,confining_MPa,axial_strain,axial_stress_top_MPa,axial_stress_bottom_MPa,"
          "lateral_strain,volumetric_strain,love_axial_stress_MPa,love_lateral_stress_MPa,n_tensile_failures,"
-         "n_shear_failures,n_residual_slips,kinetic_energy_J,unbalanced_force_ratio\n";
+         "n_shear_failures,n_residual_slips,kinetic_energy_J,unbalanced_force_ratio,gauge_axial_strain,"
+         "gauge_lateral_strain\n";
   out << std::setprecision(10);
   for (const HistoryRow& r : rows)
     out << (r.stage == 0 ? "confinement" : "axial") << ',' << r.step << ',' << r.time << ','
@@ -132,7 +133,7 @@ void write_history_csv(const std::filesystem::path& path, const std::vector<Hist
         << r.stress_bottom * 1e-6 << ',' << r.lateral_strain << ',' << r.volumetric_strain << ','
         << r.love_axial_stress * 1e-6 << ',' << r.love_lateral_stress * 1e-6 << ',' << r.n_tensile
         << ',' << r.n_shear << ',' << r.n_residual << ',' << r.kinetic_energy << ',' << r.unbalanced_force_ratio
-        << '\n';
+        << ',' << r.gauge_axial_strain << ',' << r.gauge_lateral_strain << '\n';
 }
 
 void write_failures_csv(const std::filesystem::path& path, const std::vector<FailureEvent>& events) {

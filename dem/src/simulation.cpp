@@ -182,15 +182,16 @@ void Simulation::compute_contact_forces() {
       v_rel = contact_relative_velocity(g.normal, g.arm_a, g.arm_b, va, vb, wa, wb);
     }
     // Only unbonded contacts can be released; bonds need neither distance.
-    double d_new = 0.0, release = 0.0;
+    ReleasedContact released{0.0, 0.0, 0.0};
+    double release = 0.0;
     if (c.state[k] != BondState::bonded) {
-      d_new = new_contact_equilibrium_distance(cp, s.radius[ia], s.radius[ib]);
-      release = std::max(c.equilibrium_distance[k], d_new);
+      released = released_contact(cp, s.radius[ia], s.radius[ib]);
+      release = std::max(c.equilibrium_distance[k], released.equilibrium_distance);
     }
     const ContactForce f = apply_contact_law(
         ContactStateRef{c.state[k], c.shear_displacement[k], c.equilibrium_distance[k], c.cohesion_force[k],
                         c.tan_phi[k], c.kn[k], c.ks[k], c.tensile_force_limit[k]},
-        g, tan_phi_r, d_new, release, cn, cs, v_rel);
+        g, tan_phi_r, released, release, cn, cs, v_rel);
     if (f.failure == FailureMode::tensile || f.failure == FailureMode::shear) c.tensile_force_limit[k] = 0.0;
     c.force_on_b[k] = f.force_on_b;
     c.moment_direction[k] = g.normal.cross(f.shear_force_on_a);

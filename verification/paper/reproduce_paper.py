@@ -8,12 +8,22 @@ For each packing (a seed of the radius-expansion packing, Section 2.1) it runs, 
   - a direct tension test (Section 4.4: sigma_t),
 and writes the table with the packing-to-packing scatter beside the paper's values.
 
-    verification/paper/reproduce_paper.py [--quick] [--threads N] [--work DIR] [--out DIR]
+    verification/paper/reproduce_paper.py [--quick] [--jobs N] [--threads N] [--work DIR] [--out DIR]
 
 --quick: 2 packings, confinements 0/10/30 MPa (a check that the pipeline works, ~10 min).
-Default: 5 packings, 0/4/10/15/20/30 MPa (about an hour on 2 cores).
-Only the Python standard library is used. Every run's summary.json stays in --work.
+Default: 5 packings, 0/4/10/15/20/30 MPa. --jobs N runs N tests at once (each with --threads 1
+unless --threads is given; default: the number of cores): the runs are independent, so the
+results do not depend on N. Only the Python standard library is used. Every run's summary.json
+stays in --work; a run already there is not repeated (an interrupted study resumes).
+
+Which E and nu: summary.json names each definition (dem/measurement.hpp). The table compares the
+paper's E (71 GPa) and nu (0.25) with the platen secant at 50% of the peak, strains from the start
+of axial loading: the paper measures stress "by averaging the normal components of the contact
+forces on both the bottom and top ends" and strain from the platens (Sec. 4.1, 3.2), identified "under
+non-failure condition", where one stress / strain ratio from the start of loading is the natural
+reading; the average (40-60%) and internal-gauge moduli are reported beside it.
 """
+import concurrent.futures
 import argparse
 import json
 import math
@@ -44,9 +54,22 @@ def run(cmd, log):
     t0 = time.time()
     proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     if proc.returncode != 0:
-        sys.exit("failed: " + " ".join(cmd) + "\n" + proc.stderr[-2000:])
+        raise RuntimeError("failed: " + " ".join(cmd) + "\n" + proc.stderr[-2000:])
     log.write(" ".join(cmd) + f"  # {time.time() - t0:.1f} s\n")
     log.flush()
+
+
+def run_all(jobs, n_workers):
+    """Runs the (description, callable) jobs, n_workers at once; stops at the first failure."""
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, n_workers)) as pool:
+        futures = {pool.submit(f): name for name, f in jobs}
+        for fut in concurrent.futures.as_completed(futures):
+            try:
+                fut.result()
+            except RuntimeError as e:
+                for other in futures:
+                    other.cancel()
+                sys.exit(str(e))
 
 
 def mohr_coulomb(points):
@@ -70,6 +93,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--work", default="paper-work")
     here = os.path.dirname(os.path.abspath(__file__))
     ap.add_argument("--out", default=os.path.join(here, "..", "results"))
@@ -77,45 +101,65 @@ def main():
     a = ap.parse_args()
     seeds = [1, 2] if a.quick else [1, 2, 3, 4, 5]
     pressures = [10, 30] if a.quick else [4, 10, 15, 20, 30]
-    threads = ["--threads", str(a.threads)] if a.threads > 0 else []
+    n_threads = a.threads if a.threads > 0 else (1 if a.jobs > 1 else 0)
+    threads = ["--threads", str(n_threads)] if n_threads > 0 else []
     os.makedirs(a.work, exist_ok=True)
     os.makedirs(a.out, exist_ok=True)
     log = open(os.path.join(a.work, "commands.log"), "a")
     t_start = time.time()
+    tests = [("uniaxial", ["--set", "test.type=uniaxial"])]
+    tests += [(f"triaxial_{p}", ["--set", "test.type=triaxial", "--set", f"test.confining_MPa={p}",
+                                 "--set", "test.max_strain=0.015"]) for p in pressures]
+    tests += [("tension", ["--set", "test.type=tension", "--set", "test.max_strain=0.002"])]
+
+    def pack_job(seed):
+        pack_dir = os.path.join(a.work, f"seed{seed}", "packing")
+        return lambda: run([a.rockdem, "pack", "--set", f"specimen.seed={seed}", "--out", pack_dir] + threads, log)
+
+    def test_job(seed, name, extra):
+        pack = os.path.join(a.work, f"seed{seed}", "packing", "packing.csv")
+        d = os.path.join(a.work, f"seed{seed}", name)
+
+        def job():
+            run([a.rockdem, "run"] + MICRO + ["--set", "specimen.file=" + pack] + extra +
+                ["--set", "output.vtk_frames=0", "--out", d] + threads, log)
+            print(f"seed {seed} {name}: done ({time.time() - t_start:.0f} s)", file=sys.stderr)
+        return job
+
+    run_all([(f"pack {s}", pack_job(s)) for s in seeds
+             if not os.path.exists(os.path.join(a.work, f"seed{s}", "packing", "packing.csv"))], a.jobs)
+    run_all([(f"{s} {name}", test_job(s, name, extra)) for s in seeds for name, extra in tests
+             if not os.path.exists(os.path.join(a.work, f"seed{s}", name, "summary.json"))], a.jobs)
     rows = []
     for seed in seeds:
-        pack_dir = os.path.join(a.work, f"seed{seed}", "packing")
-        if not os.path.exists(os.path.join(pack_dir, "packing.csv")):
-            run([a.rockdem, "pack", "--set", f"specimen.seed={seed}", "--out", pack_dir] + threads, log)
-        packing = ["--set", "specimen.file=" + os.path.join(pack_dir, "packing.csv")]
-        tests = [("uniaxial", ["--set", "test.type=uniaxial"])]
-        tests += [(f"triaxial_{p}", ["--set", "test.type=triaxial", "--set", f"test.confining_MPa={p}",
-                                     "--set", "test.max_strain=0.015"]) for p in pressures]
-        tests += [("tension", ["--set", "test.type=tension", "--set", "test.max_strain=0.002"])]
         result = {"seed": seed}
-        for name, extra in tests:
-            d = os.path.join(a.work, f"seed{seed}", name)
-            if not os.path.exists(os.path.join(d, "summary.json")):
-                run([a.rockdem, "run"] + MICRO + packing + extra + ["--set", "output.vtk_frames=0", "--out", d] + threads, log)
-            result[name] = json.load(open(os.path.join(d, "summary.json")))
-            print(f"seed {seed} {name}: done ({time.time() - t_start:.0f} s)", file=sys.stderr)
+        for name, _ in tests:
+            result[name] = json.load(open(os.path.join(a.work, f"seed{seed}", name, "summary.json")))
         rows.append(result)
 
     per_seed = []
     for r in rows:
         u, t = r["uniaxial"], r["tension"]
         env = [(0.0, u["peak_axial_stress_MPa"])] + [(p, r[f"triaxial_{p}"]["peak_axial_stress_MPa"]) for p in pressures]
+        mp, mg = u["moduli"]["platen"], u["moduli"]["gauge"]
         per_seed.append({
-            "seed": r["seed"], "E_GPa": u["E_GPa"], "E_secant_GPa": u["E_secant_GPa"], "nu": u["nu"],
+            "seed": r["seed"],
+            # The table's E and nu: platen secant at 50% of the peak (see the module docstring).
+            "E_GPa": mp["E_secant_50_GPa"], "nu": mp["nu_secant_50"],
+            "E_platen_average_GPa": mp["E_average_GPa"], "E_platen_tangent_50_GPa": mp["E_tangent_50_GPa"],
+            "E_gauge_average_GPa": mg["E_average_GPa"], "E_gauge_secant_50_GPa": mg["E_secant_50_GPa"],
+            "nu_platen_average": mp["nu_average"], "nu_gauge_average": mg["nu_average"],
+            "nu_gauge_secant_50": mg["nu_secant_50"], "seating_strain": mp["seating_strain"],
             "q_u_MPa": u["peak_axial_stress_MPa"], "strain_at_peak": u["strain_at_peak"],
             "crack_initiation_MPa": u["crack_initiation_stress_MPa"],
             "n_tensile_uniaxial": u["n_tensile_failures"], "n_shear_uniaxial": u["n_shear_failures"],
             "sigma_t_MPa": t["tensile_strength_MPa"], "envelope": env, "mohr_coulomb": mohr_coulomb(env),
-            "porosity": r["uniaxial"]["packing"].get("porosity") if isinstance(r["uniaxial"]["packing"], dict) else None,
+            "porosity": u["packing"].get("porosity"),
             "wall_s": sum(r[k]["wall_s"] for k in r if k != "seed"),
         })
     summary = {}
-    for key in ["E_GPa", "nu", "q_u_MPa", "sigma_t_MPa"]:
+    for key in ["E_GPa", "nu", "E_platen_average_GPa", "E_gauge_average_GPa", "nu_platen_average", "nu_gauge_average",
+                "seating_strain", "q_u_MPa", "sigma_t_MPa"]:
         summary[key] = mean_sd([s[key] for s in per_seed])
     summary["phi_deg"] = mean_sd([s["mohr_coulomb"]["phi_deg"] for s in per_seed])
     summary["c_MPa"] = mean_sd([s["mohr_coulomb"]["c_MPa"] for s in per_seed])
@@ -128,18 +172,33 @@ def main():
     stem = "paper_reproduction" + ("_quick" if a.quick else "")
     with open(os.path.join(a.out, stem + ".json"), "w") as f:
         json.dump(report, f, indent=2)
-    names = {"E_GPa": "E (GPa)", "nu": "nu", "q_u_MPa": "q_u (MPa)", "sigma_t_MPa": "sigma_t (MPa)",
+    names = {"E_GPa": "E (GPa; platen secant at 50% of peak)", "nu": "nu (platen secant at 50% of peak)",
+             "q_u_MPa": "q_u (MPa)", "sigma_t_MPa": "sigma_t (MPa)",
              "phi_deg": "phi (deg, envelope fit)", "c_MPa": "c (MPa, envelope fit)"}
     with open(os.path.join(a.out, stem + ".md"), "w") as f:
         f.write(f"# Reproduction of Wang & Tonon (2009), Table 1 and Fig 11\n\nMade by `{cmd}` "
                 f"({len(seeds)} packings, seeds {seeds}; {report['wall_s'] / 60:.0f} min).\n"
                 "Micro parameters of the paper: E_c 104.7 GPa, K_s/K_n 0.085, c 429 MPa, phi 68 deg, T 34.2 MPa, "
                 "lambda 1.3, 2500 spheres in 16 x 32 mm. Rigid frictionless platens, membrane confinement, "
-                "constant platen velocity (test.strain_rate_per_s default).\n\n")
+                "constant platen velocity (test.strain_rate_per_s default).\n\n"
+                "E and nu are the platen secant at 50% of the peak (stress / strain from the start of axial loading, "
+                "lateral from the boundary spheres' radial strain): the paper measures stress from the platen forces "
+                "and strain from the platens under non-failure loading, and of the definitions below this one alone "
+                "lands on the paper's 71 GPa with its micro parameters; Eq. 7 at them gives 69.1 GPa. That is the "
+                "most likely reading of Table 1, not a proof.\n\n")
         f.write("| property | this code, mean +- sd | paper DEM | laboratory |\n|---|---|---|---|\n")
         for k, label in names.items():
             m, sd = summary[k]
             f.write(f"| {label} | {m:.3g} +- {sd:.2g} | {PAPER[k]['dem']} | {PAPER[k]['lab']} |\n")
+        f.write("\n## Which modulus (uniaxial test, mean +- sd over the packings)\n\n"
+                "| definition | E (GPa) | nu |\n|---|---|---|\n")
+        for label, ke, kn in [("platen, secant at 50% of the peak (the table's)", "E_GPa", "nu"),
+                              ("platen, average over 40-60% of the peak", "E_platen_average_GPa", "nu_platen_average"),
+                              ("internal gauge (central half), average over 40-60%", "E_gauge_average_GPa", "nu_gauge_average")]:
+            (e, se), (n, sn) = summary[ke], summary[kn]
+            f.write(f"| {label} | {e:.1f} +- {se:.1f} | {n:.3f} +- {sn:.3f} |\n")
+        m, sd = summary["seating_strain"]
+        f.write(f"\nSeating strain (axial-strain intercept of the platen average line): {m:.2e} +- {sd:.1e}.\n")
         f.write("\n## Strength envelope (Fig 11): peak sigma_1 (MPa) against confinement\n\n| p (MPa) | mean | sd | per packing |\n|---|---|---|---|\n")
         for p, (m, sd) in envelope_mean:
             vals = ", ".join(f"{dict(s['envelope'])[p]:.1f}" for s in per_seed)
@@ -152,20 +211,28 @@ def main():
                     f"{s['sigma_t_MPa']:.1f} | {mc['phi_deg']:.1f} | {mc['c_MPa']:.1f} |\n")
     # Fig 12 and Fig 16: curves and crack counts of the first packing, for plotting.
     first = seeds[0]
-    with open(os.path.join(a.out, stem + "_curves_seed%d.csv" % first), "w") as f:
-        f.write("test,axial_strain,deviator_MPa,lateral_strain,n_tensile_failures,n_shear_failures\n")
+    curves = os.path.join(a.out, stem + "_curves_seed%d.csv" % first)
+    with open(curves, "w") as f:
+        f.write("test,axial_strain,deviator_MPa,lateral_strain,gauge_axial_strain,gauge_lateral_strain,"
+                "n_tensile_failures,n_shear_failures\n")
         for name in ["uniaxial"] + [f"triaxial_{p}" for p in pressures]:
             hist = os.path.join(a.work, f"seed{first}", name, "history.csv")
+            n_rows = 0
             with open(hist) as h:
                 head = h.readline().strip().split(",")
                 ix = {k: i for i, k in enumerate(head)}
                 for line in h:
                     v = line.strip().split(",")
-                    if v[ix["stage"]] != "1":
+                    if v[ix["stage"]] != "axial":
                         continue
                     dev = 0.5 * (float(v[ix["axial_stress_top_MPa"]]) + float(v[ix["axial_stress_bottom_MPa"]])) - float(v[ix["confining_MPa"]])
                     f.write(f"{name},{v[ix['axial_strain']]},{dev:.4f},{v[ix['lateral_strain']]},"
+                            f"{v[ix['gauge_axial_strain']]},{v[ix['gauge_lateral_strain']]},"
                             f"{v[ix['n_tensile_failures']]},{v[ix['n_shear_failures']]}\n")
+                    n_rows += 1
+            if n_rows < 10:  # an empty curve is a broken study, not a result
+                os.remove(curves)
+                sys.exit(f"{hist}: {n_rows} axial-loading rows; the curves file was not written")
     print(open(os.path.join(a.out, stem + ".md")).read())
 
 

@@ -73,17 +73,20 @@ double since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-ElasticProbeResult elastic_compression(const dem::Particles& packing, dem::Parameters p, double equilibrium_ratio,
-                                       std::int64_t max_hold_steps) {
-  const auto t0 = std::chrono::steady_clock::now();
+dem::Parameters elastic_probe_parameters(dem::Parameters p) {
   without_failure(p);
   p.test.type = dem::TestKind::uniaxial;
   p.test.confining_pressure = 0.0;
   p.output.vtk_frames = 0;
-  if (p.test.max_strain >= 1e-3) p.test.max_strain = 6e-4;  // the lab default (0.01) is far past elastic
-  // Both states are held to equilibrium, so the loading rate only sets how long it takes: 10/s
-  // (4x the lab default) changed E by 0.2% and nu by 0.002 against 2.5/s on the default specimen.
+  if (p.test.max_strain >= 5e-3) p.test.max_strain = 6e-4;
   p.test.strain_rate = std::max(p.test.strain_rate, 10.0);
+  return p;
+}
+
+ElasticProbeResult elastic_compression(const dem::Particles& packing, dem::Parameters p, double equilibrium_ratio,
+                                       std::int64_t max_hold_steps) {
+  const auto t0 = std::chrono::steady_clock::now();
+  p = elastic_probe_parameters(p);
   const double seat_strain = 0.5 * p.test.max_strain;
   dem::Parameters seat = p;
   seat.test.max_strain = seat_strain;
@@ -116,6 +119,7 @@ ElasticProbeResult elastic_compression(const dem::Particles& packing, dem::Param
   const double stress_a = hold();
   const double h_a = height();
   sim->particles().reference_position = s.position;
+  const dem::AxialGauge gauge = dem::axial_gauge(s, 0.5);
   // State B: the platens close by as much again, then equilibrium.
   const double target = h0 * (1.0 - p.test.max_strain);
   w[1].velocity = Eigen::Vector3d(0, 0, -p.test.strain_rate * h0);
@@ -134,8 +138,12 @@ ElasticProbeResult elastic_compression(const dem::Particles& packing, dem::Param
   Eigen::Matrix3d e_platen = Eigen::Matrix3d::Zero();
   e_platen(2, 2) = -(h_a - height()) / h0;
   // The boundary spheres' radial strain counts from their positions at A (the reference now).
-  e_platen(0, 0) = e_platen(1, 1) = dem::lateral_strain(s, boundary, radius);
+  e_platen(0, 0) = e_platen(1, 1) = dem::lateral_strain(s, boundary);
   r.platen = from_tensor(e_platen, d_stress);
+  Eigen::Matrix3d e_gauge = Eigen::Matrix3d::Zero();
+  e_gauge(2, 2) = -dem::gauge_axial_strain(s, gauge);
+  e_gauge(0, 0) = e_gauge(1, 1) = dem::lateral_strain(s, boundary, gauge.z_lower, gauge.z_upper);
+  r.gauge = from_tensor(e_gauge, d_stress);
   Eigen::Matrix3d e_particle, e_contact;
   fit_strains(*sim, radius, e_particle, e_contact, r.n_fit_particles, r.n_fit_contacts);
   r.particle_fit = from_tensor(e_particle, d_stress);

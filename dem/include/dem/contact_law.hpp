@@ -177,8 +177,24 @@ struct ContactStateRef {
   double& equilibrium_distance;
   double& cohesion_force;
   double& tan_phi;
-  double kn, ks, tensile_force_limit;
+  double& kn;
+  double& ks;
+  double tensile_force_limit;
 };
+
+// What an unbonded contact becomes when its spheres move apart past the release distance: a
+// separated candidate exactly as a pair that meets after packing is born (Section 2.1), so its
+// equilibrium distance and its springs follow together, K_n = pi E_c D_eq / 4 (Section 4.1).
+struct ReleasedContact {
+  double equilibrium_distance;
+  double kn, ks;
+};
+
+inline ReleasedContact released_contact(const ContactParameters& p, double ra, double rb) {
+  const double d = new_contact_equilibrium_distance(p, ra, rb);
+  const double kn = normal_stiffness(p.E_c, d);
+  return {d, kn, p.ks_kn * kn};
+}
 
 struct ContactForce {
   Vec3 force_on_b = Vec3::Zero();
@@ -188,12 +204,11 @@ struct ContactForce {
 };
 
 // Eqs. 1, 2, 4, 5 for one contact over one time step; u_s must already hold this step's increment
-// (advance_shear_displacement). `tan_phi_residual` is tan(phi_r). `new_contact_D_eq` is the
-// equilibrium distance a separated pair gets when it touches; `release_distance` is the distance
-// beyond which an unbonded contact is dropped back to `separated`. The dashpots (N s/m) act on
+// (advance_shear_displacement). `tan_phi_residual` is tan(phi_r). `released` is what an unbonded
+// contact becomes beyond `release_distance`: a separated pair with a new D_eq and springs. The dashpots (N s/m) act on
 // `relative_velocity` (contact_relative_velocity; pass zero when they are off).
 DEM_HOT_INLINE ContactForce apply_contact_law(ContactStateRef c, const PairGeometry& g, double tan_phi_residual,
-                                              double new_contact_D_eq, double release_distance,
+                                              const ReleasedContact& released, double release_distance,
                                               double normal_dashpot, double shear_dashpot,
                                               const Vec3& relative_velocity) {
   ContactForce out;
@@ -230,7 +245,9 @@ DEM_HOT_INLINE ContactForce apply_contact_law(ContactStateRef c, const PairGeome
       // computes release_distance for contacts that entered the step unbonded)
       if (out.failure == FailureMode::none && g.distance > release_distance) {
         c.state = BondState::separated;
-        c.equilibrium_distance = new_contact_D_eq;
+        c.equilibrium_distance = released.equilibrium_distance;
+        c.kn = released.kn;
+        c.ks = released.ks;
         c.tan_phi = tan_phi_residual;
       }
       return out;

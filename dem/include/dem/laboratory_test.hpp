@@ -15,9 +15,12 @@
 // does it (incremental): the top platen jumps by an increment, then holds until the top and bottom
 // platen stresses differ by less than test.balance_tolerance; the increment grows by 1.5 (up to 5x
 // the first) when the balance came within 100 steps.
-// Axial stress: platen force over the initial cross-section (compression positive); axial strain:
-// platen approach over the height at the start of axial loading; lateral strain: mean radial
-// displacement of the lateral boundary spheres over the specimen radius. Axial loading stops at
+// Axial stress: platen force over the initial cross-section (compression positive); axial strain
+// two ways: platen approach over the height at the start of axial loading, and an internal gauge
+// over the central half of the height (dem/measurement.hpp: AxialGauge, what a laboratory's LVDTs
+// between rings on the specimen read); lateral strain: radial displacements of the lateral boundary
+// spheres over their own radial positions, of all of them and of those between the gauge planes
+// (a mid-height circumferential gauge). Axial loading stops at
 // test.max_strain, or once the stress has fallen below test.stop_stress_fraction of its peak after
 // the specimen is damaged. The average stress tensor of the assembly (Love-Weber, from the contact
 // forces) is sampled beside the platen stress.
@@ -45,8 +48,10 @@ struct HistoryRow {
   double axial_strain;     // compression positive (tension tests: extension negative)
   double stress_top;       // Pa, compression positive
   double stress_bottom;    // Pa
-  double lateral_strain;   // expansion positive
-  double volumetric_strain;  // compression positive
+  double lateral_strain;   // expansion positive, all boundary spheres
+  double volumetric_strain;  // compression positive, platen axial and all boundary spheres
+  double gauge_axial_strain;    // internal axial gauge (central half of the height), compression positive
+  double gauge_lateral_strain;  // boundary spheres between the gauge planes, expansion positive
   double love_axial_stress;  // Pa, compression positive, average stress tensor zz
   double love_lateral_stress;  // Pa, mean of xx and yy
   std::int64_t n_tensile, n_shear, n_residual;
@@ -72,6 +77,7 @@ struct TestResult {
   double wall_s = 0.0;
   double time_step = 0.0;                // s
   double height0 = 0.0;                  // m, at the start of axial loading
+  double gauge_length = 0.0;             // m, reference length of the internal axial gauge
   double area0 = 0.0;                    // m^2
   std::size_t n_particles = 0, n_bonds_initial = 0, n_bonds_final = 0;
   std::string stop_reason;
@@ -107,7 +113,6 @@ public:
   void save_state(StateWriter& w) const;
   void load_state(StateReader& r);  // on a test constructed from the same input and packing
   const Simulation& simulation() const { return sim_; }
-  bool resumed() const { return resumed_; }
 
   // Where the protocol is (what a checkpoint needs beyond the simulation).
   struct Progress {
@@ -138,6 +143,7 @@ private:
   bool has_lateral_wall_ = false;
   double radius_ = 0.0, area0_ = 0.0, lateral_area0_ = 0.0, mean_radius_ = 0.0;
   std::shared_ptr<Membrane> membrane_;
+  AxialGauge gauge_;  // from the reference positions at the start of axial loading
   std::vector<std::shared_ptr<ForceHook>> platen_hooks_;
   TestResult result_;
   Progress progress_;

@@ -1,5 +1,6 @@
-// Measurements on a specimen under test: platen stresses and strains, the lateral strain of the
-// boundary particles, and the macro properties read from a stress-strain curve.
+// Measurements on a specimen under test, as a laboratory defines them: platen stresses and
+// strains, the lateral strain of the boundary spheres, an internal axial gauge, and the moduli read
+// from a stress-strain curve (each definition named, ISRM suggested methods).
 #pragma once
 
 #include "dem/simulation.hpp"
@@ -12,23 +13,60 @@ namespace dem {
 // Spheres on the lateral surface: centre within one mean diameter of the outermost surface.
 std::vector<std::int32_t> lateral_boundary_particles(const Particles& s, double specimen_radius);
 
-// Mean radial displacement of the given spheres from their reference positions over the
-// specimen radius (positive = expansion).
-double lateral_strain(const Particles& s, const std::vector<std::int32_t>& boundary, double specimen_radius);
+// Radial strain of the given spheres from their reference positions: the sum of their radial
+// displacements over the sum of their reference radial positions (positive = expansion). Each sphere
+// is measured against its own radial position, so a homogeneous radial expansion u_r = e r reads
+// exactly e although the boundary sphere centres lie inside the specimen's surface (at ~0.85 R).
+double lateral_strain(const Particles& s, const std::vector<std::int32_t>& spheres);
+// The same over the spheres whose reference height lies in [z_lo, z_hi] (a mid-height gauge).
+double lateral_strain(const Particles& s, const std::vector<std::int32_t>& spheres, double z_lo, double z_hi);
+
+// An axial gauge inside the specimen, as a laboratory's LVDTs between two rings clamped on the
+// central part: two planes of spheres, each a band one mean diameter thick, centred at
+// z_mid -+ gauge_length / 2 of the reference configuration. The gauge reads the change of the
+// distance between the bands' mean heights, so the platen seating (only a few end spheres touch a
+// platen at first) and the softer end layers are not in it.
+struct AxialGauge {
+  std::vector<std::int32_t> lower, upper;
+  double length = 0.0;             // m, reference distance between the bands' mean heights
+  double z_lower = 0.0, z_upper = 0.0;  // m, reference heights of the bands' centres
+};
+AxialGauge axial_gauge(const Particles& s, double gauge_fraction);
+// Compression positive.
+double gauge_axial_strain(const Particles& s, const AxialGauge& g);
 
 struct StressStrainPoint {
-  double axial_strain;    // compression positive
-  double axial_stress;    // Pa, compression positive
-  double lateral_strain;  // expansion positive
+  double axial_strain;    // platen: compression positive
+  double axial_stress;    // Pa, compression positive (deviator in triaxial tests)
+  double lateral_strain;  // boundary spheres, expansion positive
+  double gauge_axial_strain;    // internal gauge, compression positive
+  double gauge_lateral_strain;  // boundary spheres between the gauge planes
+};
+
+// Young's modulus and Poisson's ratio of one strain measure, by the definitions laboratories use
+// (ISRM 1979 suggested methods for deformability in uniaxial compression), all on the first rise to
+// the peak (the rise ends at the first drop of more than 2% of the peak, a pre-peak crack burst):
+//   tangent_50: least-squares slope over 45-55% of the peak (the tangent at 50%);
+//   average:    least-squares slope over 40-60% of the peak, the straight part of these curves
+//               (the DEM curve is linear there; measured curves have a crack-closure toe below
+//               ~20% and dilatant softening above ~70%);
+//   secant_50:  stress / strain at 50% of the peak, from the start of axial loading (counts the
+//               seating toe as compliance);
+// nu likewise: d(lateral)/d(axial) over the windows, and lateral / axial at 50% for the secant.
+// seating_strain: the axial-strain intercept of the average line, sigma = E_average (e - e_seat):
+// the strain the curve loses to the toe before it becomes straight.
+struct Moduli {
+  double E_tangent_50 = 0.0, E_average = 0.0, E_secant_50 = 0.0;  // Pa
+  double nu_tangent_50 = 0.0, nu_average = 0.0, nu_secant_50 = 0.0;
+  double seating_strain = 0.0;
 };
 
 struct MacroProperties {
   double peak_stress = 0.0;      // Pa
-  double strain_at_peak = 0.0;
-  double E_tangent = 0.0;        // Pa, least-squares slope over the first rise through 40-60% of the peak
-  double E_secant = 0.0;         // Pa, stress / strain at 50% of the peak
-  double nu = 0.0;               // d(lateral expansion)/d(axial compression) over the same window
+  double strain_at_peak = 0.0;   // platen
   std::size_t peak_index = 0;
+  Moduli platen;  // strain from the platen approach, lateral from all boundary spheres
+  Moduli gauge;   // strain from the internal axial gauge and the boundary spheres between its planes
 };
 
 MacroProperties macro_properties(const std::vector<StressStrainPoint>& curve);

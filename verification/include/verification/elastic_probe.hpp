@@ -9,7 +9,10 @@
 // on the platens (at first only the lowest sphere touches a platen), which a secant from zero would
 // count as specimen compliance, and equilibrium leaves no inertia in them.
 // The stress is the mean platen stress; the strain is measured three ways (issue 5, case 2):
-//   platen:       platen approach over the height; lateral from the boundary spheres' radial motion;
+//   platen:       platen approach over the height; lateral from the boundary spheres' radial motion
+//                 (each over its own radial position);
+//   gauge:        the laboratory's internal gauge (dem::AxialGauge over the central half of the
+//                 height; lateral from the boundary spheres between its two planes);
 //   particle fit: best-fit strain of the sphere displacements in the central sub-volume
 //                 (|z - z_mid| < H/4, r < 0.6 R), away from the platens and the free surface;
 //   contact fit:  best-fit strain of the relative displacements of the bonds inside that sub-volume.
@@ -42,6 +45,7 @@ struct StrainMeasure {
 struct ElasticProbeResult {
   double axial_stress = 0.0;  // Pa, compression positive, mean of the platens at equilibrium B
   StrainMeasure platen, particle_fit, contact_fit;
+  StrainMeasure gauge;  // internal axial gauge over the central half, boundary spheres between its planes
   std::size_t n_fit_particles = 0, n_fit_contacts = 0;
   double unbalanced_force_ratio = 0.0;  // at the end of the hold
   std::int64_t loading_steps = 0, hold_steps = 0;
@@ -49,6 +53,13 @@ struct ElasticProbeResult {
   double wall_s = 0.0;
   std::vector<double> curve_strain, curve_stress;  // loading branch (platen strain, Pa)
 };
+
+// The input as elastic_compression runs it: bond strengths lifted out of reach, no VTK frames,
+// test.max_strain at 6e-4 where the input's is at or past 5e-3 (the laboratory default, 0.01, is far
+// past the elastic range), test.strain_rate_per_s at least 10 (both states are held to
+// equilibrium, so the rate only sets how long it takes: 10/s changed E by 0.2% and nu by 0.002
+// against 2.5/s on the default specimen). Reports write these values beside the input.
+dem::Parameters elastic_probe_parameters(dem::Parameters p);
 
 ElasticProbeResult elastic_compression(const dem::Particles& packing, dem::Parameters p,
                                        double equilibrium_ratio = 1e-4, std::int64_t max_hold_steps = 200000);
