@@ -39,6 +39,16 @@ void micromechanics_cases(Suite& suite, Context& ctx) {
     suite.add({std::string("random_packing_nu_") + name, std::string("nu from the ") + name + " strain",
                r.platen.nu, "same test, boundary spheres' radial strain", m.nu, 0.0, Judge::info});
   }
+  // Issue 10: the boundary spheres' radial strain, each over its own radial position, must read
+  // the lateral strain of the interior (the particle best fit of the central sub-volume) within the
+  // packing scatter; divided by R (centres sit at ~0.85 R) it read ~0.82 of it.
+  suite.add({"random_packing_nu_boundary_vs_particle_fit", "nu, boundary spheres' radial strain",
+             r.particle_fit.nu, "same test, particle best fit of the central sub-volume; tolerance: packing scatter",
+             r.platen.nu, ctx.tolerance_nu(), Judge::absolute});
+  suite.add({"random_packing_E_gauge", "E (Pa), internal axial gauge over the central half; platen E as the reference",
+             r.platen.E, "same test, platen strain", r.gauge.E, 0.0, Judge::info});
+  suite.add({"random_packing_nu_gauge", "nu, boundary spheres between the gauge planes over the gauge strain",
+             r.platen.nu, "same test, boundary spheres' radial strain over the platen strain", r.gauge.nu, 0.0, Judge::info});
   std::cerr << "  (fabric: " << f.normals.size() << " bonds; Voigt E_z " << v.E_z * 1e-9 << " GPa, nu_zx " << v.nu_zx
             << "; static E_z " << st.E_z * 1e-9 << " GPa, nu_zx " << st.nu_zx << "; DEM " << r.platen.E * 1e-9
             << " GPa, nu " << r.platen.nu << "; particle fit " << r.particle_fit.E * 1e-9 << " GPa / "
@@ -52,6 +62,7 @@ void micromechanics_cases(Suite& suite, Context& ctx) {
        {"dem", {{"platen", {{"E_GPa", r.platen.E * 1e-9}, {"nu", r.platen.nu}}},
                 {"particle_fit", {{"E_GPa", r.particle_fit.E * 1e-9}, {"nu", r.particle_fit.nu}, {"n_particles", r.n_fit_particles}}},
                 {"contact_fit", {{"E_GPa", r.contact_fit.E * 1e-9}, {"nu", r.contact_fit.nu}, {"n_bonds", r.n_fit_contacts}}},
+                {"gauge", {{"E_GPa", r.gauge.E * 1e-9}, {"nu", r.gauge.nu}}},
                 {"axial_stress_MPa", r.axial_stress * 1e-6}, {"unbalanced_force_ratio", r.unbalanced_force_ratio}}}};
   verification::Plot plot{"Frictionless rigid platens: loading to equilibrium", "axial strain (platens)", "axial stress (MPa)", {}};
   for (const Specimen& sp : ctx.specimens) {
