@@ -71,4 +71,6 @@ set_tests_properties(cli_run_fem_platens PROPERTIES LABELS integration)
 # The verification harness as an integration test (issue 5): every case of the quick suite passes.
 add_test(NAME verify_elastic_quick COMMAND $<TARGET_FILE:verify> --suite elastic --quick --threads 1
          --out ${CMAKE_CURRENT_BINARY_DIR}/verify_quick)
-set_tests_properties(verify_elastic_quick PROPERTIES LABELS integration)
+# 97 s on the machine of stop 8, 594 s on the slower one of stop 9 (-j 2): its own limit, above
+# the suite's 900 s default, so a slow machine does not fail it.
+set_tests_properties(verify_elastic_quick PROPERTIES LABELS integration TIMEOUT 2400)
