@@ -185,7 +185,10 @@ def main():
                 "lateral from the boundary spheres' radial strain): the paper measures stress from the platen forces "
                 "and strain from the platens under non-failure loading, and of the definitions below this one alone "
                 "lands on the paper's 71 GPa with its micro parameters; Eq. 7 at them gives 69.1 GPa. That is the "
-                "most likely reading of Table 1, not a proof.\n\n")
+                "most likely reading of Table 1's E, not a proof; no one definition gives both the paper's E and "
+                "its nu here (the secant nu counts the seating strain too; compare the table below).\n\n"
+                f"The {len(seeds) * len(tests)} runs took {sum(s['wall_s'] for s in per_seed) / 60:.0f} min of "
+                "rockdem wall time in total (see the per-run summary.json files in --work).\n\n")
         f.write("| property | this code, mean +- sd | paper DEM | laboratory |\n|---|---|---|---|\n")
         for k, label in names.items():
             m, sd = summary[k]
@@ -203,10 +206,10 @@ def main():
         for p, (m, sd) in envelope_mean:
             vals = ", ".join(f"{dict(s['envelope'])[p]:.1f}" for s in per_seed)
             f.write(f"| {p:g} | {m:.1f} | {sd:.1f} | {vals} |\n")
-        f.write("\n## Per packing\n\n| seed | E (GPa) | E_sec (GPa) | nu | q_u (MPa) | strain at peak | crack init. (MPa) | tensile / shear failures (uniaxial) | sigma_t (MPa) | phi (deg) | c (MPa) |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
+        f.write("\n## Per packing\n\n| seed | E secant 50% (GPa) | E average 40-60% (GPa) | nu secant 50% | q_u (MPa) | strain at peak | crack init. (MPa) | tensile / shear failures (uniaxial) | sigma_t (MPa) | phi (deg) | c (MPa) |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
         for s in per_seed:
             mc = s["mohr_coulomb"]
-            f.write(f"| {s['seed']} | {s['E_GPa']:.1f} | {s['E_secant_GPa']:.1f} | {s['nu']:.3f} | {s['q_u_MPa']:.1f} | "
+            f.write(f"| {s['seed']} | {s['E_GPa']:.1f} | {s['E_platen_average_GPa']:.1f} | {s['nu']:.3f} | {s['q_u_MPa']:.1f} | "
                     f"{s['strain_at_peak']:.2e} | {s['crack_initiation_MPa']:.1f} | {s['n_tensile_uniaxial']} / {s['n_shear_uniaxial']} | "
                     f"{s['sigma_t_MPa']:.1f} | {mc['phi_deg']:.1f} | {mc['c_MPa']:.1f} |\n")
     # Fig 12 and Fig 16: curves and crack counts of the first packing, for plotting.
