@@ -65,13 +65,13 @@ void size_cases(Suite& suite, Context& ctx) {
     coordination.push_back(2.0 * static_cast<double>(verification::bond_fabric(packing, ctx.p).lengths.size()) /
                            static_cast<double>(packing.size()));
     const verification::ElasticProbeResult& r = probes.back();
+    pack_s[size] += since(t0);  // packing and probe of this size
     rows.push_back({{"n_particles", packing.size()}, {"mean_radius_mm", mean_r * 1e3}, {"porosity", porosity},
                     {"bond_coordination", coordination.back()}, {"E_GPa", r.platen.E * 1e-9}, {"nu", r.platen.nu},
                     {"E_particle_fit_GPa", r.particle_fit.E * 1e-9}, {"nu_particle_fit", r.particle_fit.nu},
-                    {"wall_s", since(t0) + pack_s[size]}});
+                    {"wall_s", pack_s[size]}});
     e_series.x.push_back(mean_r * 1e3);
     e_series.y.push_back(r.platen.E * 1e-9);
-    pack_s[size] += since(t0);
   }
   const std::size_t input_size = 2;  // radius factor 1.0
   for (std::size_t size = 0; size < radius_factor.size(); ++size) {

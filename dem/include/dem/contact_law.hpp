@@ -205,8 +205,8 @@ struct ContactForce {
 
 // Eqs. 1, 2, 4, 5 for one contact over one time step; u_s must already hold this step's increment
 // (advance_shear_displacement). `tan_phi_residual` is tan(phi_r). `released` is what an unbonded
-// contact becomes beyond `release_distance`: a separated pair with a new D_eq and springs. The dashpots (N s/m) act on
-// `relative_velocity` (contact_relative_velocity; pass zero when they are off).
+// contact becomes beyond `release_distance`: a separated pair with a new D_eq and springs. The
+// dashpots (N s/m) act on `relative_velocity` (contact_relative_velocity; pass zero when they are off).
 DEM_HOT_INLINE ContactForce apply_contact_law(ContactStateRef c, const PairGeometry& g, double tan_phi_residual,
                                               const ReleasedContact& released, double release_distance,
                                               double normal_dashpot, double shear_dashpot,
