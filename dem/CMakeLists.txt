@@ -1,5 +1,6 @@
 # The bonded-sphere engine. Depends on Eigen and OpenMP only (no deal.II in the hot path).
 add_library(dem
+  src/bonded_specimen.cpp
   src/contact_list.cpp
   src/intact_bond_kernel.cpp
   src/measurement.cpp
@@ -8,7 +9,10 @@ add_library(dem
   src/simulation.cpp
   src/simulation_state.cpp
   src/laboratory_test.cpp
+  src/lateral_boundary.cpp
   src/membrane.cpp
+  src/platens.cpp
+  src/servo_wall.cpp
   src/wall.cpp
 )
 target_include_directories(dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

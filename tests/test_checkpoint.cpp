@@ -1,5 +1,6 @@
 // Checkpoints: a test stopped at a safe point, saved, loaded into a fresh simulation built from the
 // same input and packing, and finished, ends exactly (bit for bit) where the uninterrupted test ends.
+#include "dem/bonded_specimen.hpp"
 #include "dem/laboratory_test.hpp"
 #include "small_specimen.hpp"
 #include "dem/packing.hpp"
@@ -104,7 +105,7 @@ TEST(Checkpoint, ACheckpointOfAnotherLateralBoundaryIsRefused) {
     LaboratoryTest test(*sim, p);
     EXPECT_THROW(test.run(&kill), Killed);
   }
-  p.test.lateral_boundary = LateralBoundary::servo_wall;
+  p.test.lateral_boundary = LateralBoundaryKind::servo_wall;
   auto sim = make_bonded_simulation(packing(), p);
   LaboratoryTest other(*sim, p);
   StateReader r(kill.saved);

@@ -216,3 +216,39 @@ TEST(ContactLaw, ReleasedContactTakesTheSpringsOfItsNewEquilibriumDistance) {
   EXPECT_NEAR(sim->particles().force[1].x(), kn_of(p, d_new) * gap, 1e-6 * kn_of(p, d_new) * gap);
   EXPECT_NE(kn_of(p, d_new), kn_of(p, d0));  // the old spring would give another force
 }
+
+// The sphere-wall law is the law of a sphere touching its mirror image: twice the spring of the
+// sphere-sphere contact at D_eq = 2R (the sphere approaches its mirror twice as fast), Coulomb
+// slip at mu F_n, a glued contact pulling back at its glue distance, and no shear with glue_shear off.
+TEST(WallContactLaw, IsTheMirrorSphereLawWithCoulombSlipAndGlue) {
+  const double E = 104.7e9, ks_kn = 0.085, mu = 0.3, dt = 1e-8;
+  EXPECT_DOUBLE_EQ(wall_normal_stiffness(E, R), 2.0 * normal_stiffness(E, 2.0 * R));
+  const Vec3 n = Vec3::UnitZ();
+  const double kn = pi * E * R, delta = 1e-3 * R;
+  // Pressed by delta and sheared slowly: elastic shear (K_s u_s) below the slip limit ...
+  Vec3 us = Vec3::Zero();
+  const WallContactParameters sliding{E, ks_kn, mu, true};
+  const Vec3 v_small(1e-3 * delta / dt, 0.0, 0.0);  // u_s grows by 1e-3 delta
+  WallContactForce f = apply_wall_contact_law(sliding, R, R - delta, n, v_small, 0.0, dt, us);
+  EXPECT_NEAR(f.normal_force, kn * delta, 1e-12 * kn * delta);
+  EXPECT_NEAR(f.shear_force.x(), -ks_kn * kn * 1e-3 * delta, 1e-9 * kn * delta);
+  EXPECT_DOUBLE_EQ(f.force.z(), f.normal_force);
+  // ... and at the Coulomb limit once the increment exceeds mu F_n / K_s, with u_s scaled back to it.
+  const Vec3 v_large(10.0 * delta / dt, 0.0, 0.0);
+  f = apply_wall_contact_law(sliding, R, R - delta, n, v_large, 0.0, dt, us);
+  EXPECT_NEAR(f.shear_force.norm(), mu * kn * delta, 1e-12 * kn * delta);
+  EXPECT_NEAR(us.norm() * ks_kn * kn, mu * kn * delta, 1e-12 * kn * delta);
+  // Glued at distance R: pulled out by delta, the wall pulls back with K_n delta and holds shear.
+  us.setZero();
+  const WallContactParameters glued{E, ks_kn, mu, true};
+  f = apply_wall_contact_law(glued, R, R + delta, n, v_large, R, dt, us);
+  EXPECT_NEAR(f.normal_force, -kn * delta, 1e-9 * kn * delta);
+  EXPECT_NEAR(f.shear_force.x(), -ks_kn * kn * 10.0 * delta, 1e-9 * kn * delta);  // no slip limit
+  // Bilateral (glued normal, no shear).
+  us.setZero();
+  const WallContactParameters bilateral{E, ks_kn, mu, false};
+  f = apply_wall_contact_law(bilateral, R, R + delta, n, v_large, R, dt, us);
+  EXPECT_NEAR(f.normal_force, -kn * delta, 1e-9 * kn * delta);
+  EXPECT_EQ(f.shear_force.norm(), 0.0);
+  EXPECT_EQ(us.norm(), 0.0);
+}

@@ -3,6 +3,7 @@
 // the apparent modulus, refining the coupling interval changes little, triaxial tests run through
 // them, and a stored Gmsh mesh gives the generated platen.
 #include "coupling/fem_platen.hpp"
+#include "dem/bonded_specimen.hpp"
 #include "dem/laboratory_test.hpp"
 #include "dem/packing.hpp"
 #include "small_specimen.hpp"
@@ -32,9 +33,8 @@ struct PlatenRun {
 
 PlatenRun run_with(const Parameters& p) {
   PlatenRun r;
-  coupling::register_fem_platens(&r.hooks);
   auto sim = make_bonded_simulation(packing(), p);
-  r.result = run_laboratory_test(*sim, p);
+  r.result = run_laboratory_test(*sim, p, nullptr, coupling::fem_platens(&r.hooks));
   return r;
 }
 

@@ -1,5 +1,6 @@
 // Laboratory tests of Sections 3.1, 3.2 and 4.4 on a small bonded specimen: membrane resultant,
 // hydrostatic confinement, triaxial and direct tension.
+#include "dem/bonded_specimen.hpp"
 #include "dem/laboratory_test.hpp"
 #include "small_specimen.hpp"
 #include "dem/membrane.hpp"
@@ -84,7 +85,7 @@ TEST(Hydrostatic, ServoControlledLateralWallHoldsThePressure) {
   Parameters p = small_specimen();
   p.test.type = TestKind::hydrostatic;
   p.test.confining_pressure = 10e6;
-  p.test.lateral_boundary = LateralBoundary::servo_wall;
+  p.test.lateral_boundary = LateralBoundaryKind::servo_wall;
   auto sim = make_bonded_simulation(packing(), p);
   const TestResult r = run_laboratory_test(*sim, p);
   EXPECT_EQ(r.stop_reason, "confined");
@@ -179,14 +180,14 @@ TEST(Triaxial, ServoWallKeepsTheConfinementDuringAxialLoading) {
   Parameters p = small_specimen();
   p.test.type = TestKind::triaxial;
   p.test.confining_pressure = 20e6;
-  p.test.lateral_boundary = LateralBoundary::servo_wall;
+  p.test.lateral_boundary = LateralBoundaryKind::servo_wall;
   p.test.max_strain = 3e-3;
   auto sim = make_bonded_simulation(packing(), p);
   const TestResult r = run_laboratory_test(*sim, p);
   // The servo wall holds the same lateral stress as the membrane: the elastic response under the
   // deviator is the same (gauge E), the boundary differs only in how it lets the surface move.
   Parameters q = p;
-  q.test.lateral_boundary = LateralBoundary::membrane;
+  q.test.lateral_boundary = LateralBoundaryKind::membrane;
   auto sm = make_bonded_simulation(packing(), q);
   const TestResult rm = run_laboratory_test(*sm, q);
   const double ew = test_support::gauge_modulus_between(r, 10e6, 30e6);

@@ -1,6 +1,7 @@
 // Integration tests of the first laboratory test: unconfined compression between rigid
 // frictionless platens on a small random specimen.
 #include "dem/packing.hpp"
+#include "dem/bonded_specimen.hpp"
 #include "dem/laboratory_test.hpp"
 #include "small_specimen.hpp"
 #include "verification/elastic_probe.hpp"

@@ -3,6 +3,7 @@
 #include "dem/input.hpp"
 #include "dem/output.hpp"
 #include "dem/packing.hpp"
+#include "dem/bonded_specimen.hpp"
 #include "dem/laboratory_test.hpp"
 #include "dem/state_io.hpp"
 #include "coupling/fem_platen.hpp"
@@ -295,9 +296,8 @@ int run(const CommonOptions& o_in) {
   }
   auto sim = dem::make_bonded_simulation(std::move(s), p);
   std::vector<std::shared_ptr<coupling::FemPlatenHook>> platens;
-  coupling::register_fem_platens(&platens);
   RunObserver observer(out, p.output.checkpoint_interval, dem::parameters_as_json(p), &platens);
-  dem::LaboratoryTest test(*sim, p);
+  dem::LaboratoryTest test(*sim, p, coupling::fem_platens(&platens));
   if (resume) {
     if (observer.resume(test))
       log("resuming from " + (out / "checkpoint.bin").string() + " at step " + std::to_string(sim->step_count()));
@@ -332,7 +332,7 @@ int run(const CommonOptions& o_in) {
                     {"lost", r.membrane_lost},
                     {"reidentify_interval_steps", p.test.membrane_interval}}},
       {"confinement_steps", r.confinement_steps},
-      {"lateral_boundary", p.test.lateral_boundary == dem::LateralBoundary::membrane ? "membrane" : "servo_wall"},
+      {"lateral_boundary", p.test.lateral_boundary == dem::LateralBoundaryKind::membrane ? "membrane" : "servo_wall"},
       {"loading", p.test.loading == dem::LoadingMode::velocity ? "velocity" : "incremental"},
       {"increments", r.increments},
       {"unbalanced_increments", r.unbalanced_increments},

@@ -29,7 +29,7 @@ void confined_cases(Suite& suite, Context& ctx) {
   const double tol_K = tol_E + 2.0 * tol_nu / (1.0 - 2.0 * interior.nu);  // dK/K = dE/E + 2 dnu / (1 - 2 nu)
   auto t0 = std::chrono::steady_clock::now();
   dem::Parameters q = ctx.p;
-  q.test.lateral_boundary = dem::LateralBoundary::membrane;
+  q.test.lateral_boundary = dem::LateralBoundaryKind::membrane;
   const verification::ConfinedResult m = verification::confined_compression(sp.packing, q, p);
   const double t_m = since(t0);
   std::cerr << "  membrane, 5 -> 10 MPa: volumetric strain " << m.volumetric_strain << " (interior fit "
@@ -39,7 +39,7 @@ void confined_cases(Suite& suite, Context& ctx) {
              dp / K_int, "dp / K, K from the interior E and nu of the uniaxial probe (scatter propagated to K)",
              m.volumetric_strain_fit, tol_K}, t_m);
   t0 = std::chrono::steady_clock::now();
-  q.test.lateral_boundary = dem::LateralBoundary::servo_wall;
+  q.test.lateral_boundary = dem::LateralBoundaryKind::servo_wall;
   const verification::ConfinedResult w = verification::confined_compression(sp.packing, q, p);
   std::cerr << "  servo wall, 5 -> 10 MPa: volumetric strain " << w.volumetric_strain << " (interior fit "
             << w.volumetric_strain_fit << "), K " << w.bulk_modulus * 1e-9 << " GPa, " << w.steps << " steps"

@@ -53,7 +53,7 @@ DemApparent dem_apparent(const Context& ctx, const std::function<void(dem::Param
     dem::Parameters p = ctx.p;
     p.specimen.seed = s.seed;
     platens(p);
-    const verification::ElasticProbeResult r = verification::elastic_compression(s.packing, p);
+    const verification::ElasticProbeResult r = verification::elastic_compression(s.packing, p, ctx.deformable_platens);
     a.E += r.platen.E / static_cast<double>(n);
     a.nu += r.platen.nu / static_cast<double>(n);
     a.wall_s += r.wall_s;

@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
         groups.insert(g);
       }
     }
-    coupling::register_fem_platens();
+    ctx.deformable_platens = coupling::fem_platens();
     const auto t0 = std::chrono::steady_clock::now();
     verify::Suite suite;
     auto run = [&](const std::string& g, auto group) {

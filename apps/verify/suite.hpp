@@ -53,6 +53,7 @@ struct Specimen {
 struct Context {
   dem::Parameters p;
   bool quick = false;
+  dem::DeformablePlatenFactory deformable_platens;  // platens.type: fem (coupling/)
   std::vector<Specimen> specimens;  // specimens[0] is the input's seed
   std::vector<std::pair<std::string, verification::Plot>> plots;  // (file stem, plot)
   nlohmann::json data = nlohmann::json::object();  // tables behind the plots, per group

@@ -218,7 +218,7 @@ FemPlatenHook::FemPlatenHook(dem::Simulation& sim, std::size_t wall, const dem::
   // overshoots and oscillates once k C > 1 (a point load on a fine face mesh). Relaxing each update
   // by omega = 1 / (1 + k_max C_max) makes the iteration a contraction with the same fixed point.
   const double r_max = *std::max_element(sim.particles().radius.begin(), sim.particles().radius.end());
-  relaxation_ = 1.0 / (1.0 + dem::pi * w.E_c * r_max * platen_->max_point_compliance());
+  relaxation_ = 1.0 / (1.0 + dem::wall_normal_stiffness(w.E_c, r_max) * platen_->max_point_compliance());
   setup_s_ = seconds_since(t0);
 }
 
@@ -270,12 +270,12 @@ void FemPlatenHook::write_vtu(const std::string& file, const dem::Simulation& si
   platen_->write_vtu(file, load_stencils_, loads_, sim.walls()[wall_].point - ram0_);
 }
 
-void register_fem_platens(std::vector<std::shared_ptr<FemPlatenHook>>* created) {
-  dem::register_deformable_platens([created](dem::Simulation& sim, std::size_t wall, const dem::Parameters& p) {
+dem::DeformablePlatenFactory fem_platens(std::vector<std::shared_ptr<FemPlatenHook>>* created) {
+  return [created](dem::Simulation& sim, std::size_t wall, const dem::Parameters& p) {
     auto hook = std::make_shared<FemPlatenHook>(sim, wall, p);
     if (created) created->push_back(hook);
     return std::static_pointer_cast<dem::ForceHook>(hook);
-  });
+  };
 }
 
 }  // namespace coupling

@@ -5,18 +5,11 @@
 namespace dem {
 
 void ContactList::clear() {
-  a.clear(); b.clear(); equilibrium_distance.clear(); kn.clear(); ks.clear();
-  tensile_force_limit.clear(); cohesion_force.clear(); tan_phi.clear(); point_fraction.clear(); state.clear();
-  shear_displacement.clear(); normal.clear(); force_on_b.clear(); moment_direction.clear();
-  arm_a.clear(); arm_b.clear(); normal_force.clear(); failure.clear();
+  for_each_field(*this, [](auto& v) { v.clear(); });
 }
 
 void ContactList::reserve(std::size_t n) {
-  a.reserve(n); b.reserve(n); equilibrium_distance.reserve(n); kn.reserve(n); ks.reserve(n);
-  tensile_force_limit.reserve(n); cohesion_force.reserve(n); tan_phi.reserve(n); point_fraction.reserve(n);
-  state.reserve(n);
-  shear_displacement.reserve(n); normal.reserve(n); force_on_b.reserve(n); moment_direction.reserve(n);
-  arm_a.reserve(n); arm_b.reserve(n); normal_force.reserve(n); failure.reserve(n);
+  for_each_field(*this, [n](auto& v) { v.reserve(n); });
 }
 
 void ContactList::add(const ContactParameters& p, const Particles& s, std::int32_t i, std::int32_t j,
@@ -43,24 +36,8 @@ void ContactList::add(const ContactParameters& p, const Particles& s, std::int32
 }
 
 void ContactList::add_copy(const ContactList& o, std::size_t k) {
-  a.push_back(o.a[k]);
-  b.push_back(o.b[k]);
-  equilibrium_distance.push_back(o.equilibrium_distance[k]);
-  kn.push_back(o.kn[k]);
-  ks.push_back(o.ks[k]);
-  tensile_force_limit.push_back(o.tensile_force_limit[k]);
-  cohesion_force.push_back(o.cohesion_force[k]);
-  tan_phi.push_back(o.tan_phi[k]);
-  point_fraction.push_back(o.point_fraction[k]);
-  state.push_back(o.state[k]);
-  shear_displacement.push_back(o.shear_displacement[k]);
-  normal.push_back(o.normal[k]);
-  force_on_b.push_back(o.force_on_b[k]);
-  moment_direction.push_back(o.moment_direction[k]);
-  arm_a.push_back(o.arm_a[k]);
-  arm_b.push_back(o.arm_b[k]);
-  normal_force.push_back(o.normal_force[k]);
-  failure.push_back(FailureMode::none);
+  for_each_field_pair(*this, o, [k](auto& to, const auto& from) { to.push_back(from[k]); });
+  failure.back() = FailureMode::none;  // a failure is an event of the step it happened in
 }
 
 std::size_t ContactList::count(BondState s) const {

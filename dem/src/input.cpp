@@ -205,9 +205,9 @@ const std::vector<Key>& keys() {
         "incremental loading: accept an increment when |top - bottom| / mean platen stress is below"));
     k.push_back(int_key("test.max_hold_steps", 1, 100000000, [](Parameters& p) -> int& { return p.test.max_hold_steps; },
         "incremental loading: accept an increment unbalanced after this many steps"));
-    k.push_back(choice_key<LateralBoundary>("test.lateral_boundary",
-        {{"membrane", LateralBoundary::membrane}, {"servo_wall", LateralBoundary::servo_wall}},
-        [](Parameters& p) -> LateralBoundary& { return p.test.lateral_boundary; },
+    k.push_back(choice_key<LateralBoundaryKind>("test.lateral_boundary",
+        {{"membrane", LateralBoundaryKind::membrane}, {"servo_wall", LateralBoundaryKind::servo_wall}},
+        [](Parameters& p) -> LateralBoundaryKind& { return p.test.lateral_boundary; },
         "confinement by the membrane (Sec. 3.1) or a rigid cylinder servo-controlled to the pressure"));
     k.push_back(int_key("test.membrane_interval_steps", 1, 100000000, [](Parameters& p) -> int& { return p.test.membrane_interval; },
         "steps between re-identifications of the membrane boundary spheres (Sec. 3.1)"));

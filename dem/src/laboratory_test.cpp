@@ -1,6 +1,5 @@
 #include "dem/laboratory_test.hpp"
 
-#include "dem/membrane.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -8,36 +7,7 @@
 
 namespace dem {
 
-std::unique_ptr<Simulation> make_bonded_simulation(Particles s, const Parameters& p) {
-  s.velocity.assign(s.size(), Vec3::Zero());
-  s.angular_velocity.assign(s.size(), Vec3::Zero());
-  s.reference_position = s.position;
-  ContactList bonds = bond_within_interaction_range(p.contact, s);
-  return std::make_unique<Simulation>(std::move(s), std::move(bonds), p);
-}
-
-Eigen::Matrix3d average_stress(const Simulation& sim, const std::vector<char>& in_region, double volume) {
-  const Particles& s = sim.particles();
-  const ContactList& c = sim.contacts();
-  Eigen::Matrix3d sigma = Eigen::Matrix3d::Zero();
-  for (std::size_t k = 0; k < c.size(); ++k) {
-    if (c.state[k] == BondState::separated || !in_region[c.a[k]] || !in_region[c.b[k]]) continue;
-    const Vec3 l = s.position[c.b[k]] - s.position[c.a[k]];
-    sigma -= l * c.force_on_b[k].transpose();  // a stretched bond pulls b towards a: tension > 0
-  }
-  return sigma / volume;
-}
-
 namespace {
-
-DeformablePlatenFactory& deformable_platen_factory() {
-  static DeformablePlatenFactory f;
-  return f;
-}
-
-double gap_between(const Simulation& sim, std::size_t top, std::size_t bottom) {
-  return sim.walls()[top].point.z() - sim.walls()[bottom].point.z();
-}
 
 template <class IO, class R>
 void result_io(IO& io, R& r) {
@@ -86,95 +56,58 @@ void progress_io(IO& io, P& g) {
   io.value(g.bonds0);
   io.value(g.failures0);
   io.values(g.curve);
-  io.values(g.fixed_boundary);
 }
 
 }  // namespace
 
-LaboratoryTest::LaboratoryTest(Simulation& sim, const Parameters& p) : sim_(sim), p_(p) {
+LaboratoryTest::LaboratoryTest(Simulation& sim, const Parameters& p, const DeformablePlatenFactory& deformable)
+    : sim_(sim), p_(p) {
   const Particles& s = sim.particles();
   const TestKind kind = p.test.type;
-  const bool tension = kind == TestKind::tension;
   const bool confined = kind == TestKind::triaxial || kind == TestKind::hydrostatic;
-  double z_lo = 1e300, z_hi = -1e300, r_mean = 0.0, outer = 0.0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    z_lo = std::min(z_lo, s.position[i].z() - s.radius[i]);
-    z_hi = std::max(z_hi, s.position[i].z() + s.radius[i]);
-    outer = std::max(outer, std::hypot(s.position[i].x(), s.position[i].y()) + s.radius[i]);
-    r_mean += s.radius[i];
-  }
+  double r_mean = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) r_mean += s.radius[i];
   r_mean /= static_cast<double>(s.size());
-  mean_radius_ = r_mean;
   radius_ = 0.5 * p.specimen.diameter;
   area0_ = pi * radius_ * radius_;
-  const double e = p.contact.E_c, a = p.contact.ks_kn, mu = p.platens.friction;
-  Wall bottom = make_plane(Vec3(0, 0, z_lo), Vec3::UnitZ(), e, a, mu);
-  Wall top = make_plane(Vec3(0, 0, z_hi), -Vec3::UnitZ(), e, a, mu);
-  using Interface = PlatenParameters::Interface;
-  if (tension || p.platens.interface != Interface::sliding) {  // Section 4.4: the interface must not fail
-    const double reach = (p.contact.interaction_range - 1.0) * r_mean;
-    bottom.glue(s, reach);
-    top.glue(s, reach);
-    bottom.glue_shear = top.glue_shear = tension || p.platens.interface == Interface::glued;
-  }
-  bottom_ = sim.add_wall(std::move(bottom));
-  top_ = sim.add_wall(std::move(top));
-  if (p.platens.type == PlatenKind::fem) {
-    if (!deformable_platen_factory())
-      throw std::runtime_error("platens.type: fem needs the FEM coupling, which this program does not link");
-    for (const std::size_t w : {bottom_, top_}) {
-      platen_hooks_.push_back(deformable_platen_factory()(sim, w, p));
-      sim.add_hook(platen_hooks_.back());
-    }
-  }
-  lateral_area0_ = 2.0 * pi * radius_ * (z_hi - z_lo);  // A_b: initial lateral area
-  if (confined && p.test.lateral_boundary == LateralBoundary::membrane) {
-    membrane_ = std::make_shared<Membrane>(0.0, lateral_area0_, p.test.membrane_interval, p.test.membrane_current_area);
-    sim.add_hook(membrane_);
-  } else if (confined) {
-    // Frictionless, like the membrane; it starts at the outermost sphere surface.
-    lateral_wall_ = sim.add_wall(make_cylinder(Vec3::Zero(), outer, e, a, 0.0));
-    has_lateral_wall_ = true;
-  }
+  target_pressure_ = confined ? p.test.confining_pressure : 0.0;
+  platens_ = add_platens(sim, p, r_mean, deformable);
+  lateral_ = make_lateral_boundary(sim, p, platens_.top, platens_.bottom, r_mean);
   sim.update_time_step();
   TestResult& r = result_;
   r.n_particles = s.size();
   r.n_bonds_initial = sim.n_bonds();
-  r.confining_pressure = confined ? p.test.confining_pressure : 0.0;
+  r.confining_pressure = target_pressure_;
   r.time_step = sim.time_step();
   r.area0 = area0_;
   progress_.step0 = sim.step_count();
   progress_.stage = confined ? 0 : 1;
-  progress_.h0 = gap_between(sim, top_, bottom_);
+  progress_.h0 = platen_gap(sim, platens_);
   if (!confined) begin_axial();
 }
 
 LaboratoryTest::~LaboratoryTest() = default;
 
-const std::vector<std::int32_t>& LaboratoryTest::lateral_boundary() const {
-  return membrane_ ? membrane_->boundary() : progress_.fixed_boundary;
-}
-
-// Fills a history row; the height `strain_ref_height` and the reference positions define the strains.
-static HistoryRow sample_row(const Simulation& sim, std::size_t top, std::size_t bottom, double area0, double radius,
-                             int stage, double pressure, double strain_ref_height,
-                             const std::vector<std::int32_t>& boundary, const AxialGauge& gauge) {
+// One history row; strains count from the height and reference positions of the stage's start.
+HistoryRow LaboratoryTest::sample(int stage, double pressure) const {
+  const Simulation& sim = sim_;
   const std::vector<Wall>& w = sim.walls();
   const Particles& s = sim.particles();
+  const std::vector<std::int32_t>& boundary = lateral_->particles();
   HistoryRow row;
   row.stage = stage;
   row.step = sim.step_count();
   row.time = sim.time();
   row.confining_pressure = pressure;
-  const double h = gap_between(sim, top, bottom);
-  row.axial_strain = (strain_ref_height - h) / strain_ref_height;
-  row.stress_top = w[top].force_on_wall.z() / area0;
-  row.stress_bottom = -w[bottom].force_on_wall.z() / area0;
+  const double h = platen_gap(sim, platens_);
+  row.axial_strain = (progress_.h0 - h) / progress_.h0;
+  row.stress_top = w[platens_.top].force_on_wall.z() / area0_;
+  row.stress_bottom = -w[platens_.bottom].force_on_wall.z() / area0_;
   row.lateral_strain = lateral_strain(s, boundary);
   row.volumetric_strain = row.axial_strain - 2.0 * row.lateral_strain;
-  row.gauge_axial_strain = gauge_axial_strain(s, gauge);
-  row.gauge_lateral_strain = lateral_strain(s, boundary, gauge.z_lower, gauge.z_upper);
-  const double r_now = radius * (1.0 + row.lateral_strain);
+  row.gauge_axial_strain = gauge_axial_strain(s, gauge_);
+  row.gauge_lateral_strain = lateral_strain(s, boundary, gauge_.z_lower, gauge_.z_upper);
+  const double r_now = radius_ * (1.0 + row.lateral_strain);
   static thread_local std::vector<char> everyone;
   everyone.assign(s.size(), 1);
   const Eigen::Matrix3d sigma = average_stress(sim, everyone, pi * r_now * r_now * h);
@@ -189,26 +122,6 @@ static HistoryRow sample_row(const Simulation& sim, std::size_t top, std::size_t
   return row;
 }
 
-// The rigid lateral wall follows the confining pressure: its radius grows while the spheres press
-// on it harder than p and shrinks while they press less (the servo of a conventional DEM triaxial
-// cell, as in PFC). The gain makes one step correct a fifth of the stress error through the
-// springs of the spheres touching the wall (at least one), with the step capped at 0.1% of a
-// mean radius so that a wall out of contact closes in smoothly.
-double LaboratoryTest::lateral_wall_stress() const {
-  const Wall& w = sim_.walls()[lateral_wall_];
-  return w.normal_force_sum / (2.0 * pi * w.radius * gap_between(sim_, top_, bottom_));
-}
-
-void LaboratoryTest::servo_lateral_wall(double pressure) {
-  Wall& w = sim_.walls()[lateral_wall_];
-  const double area = 2.0 * pi * w.radius * gap_between(sim_, top_, bottom_);
-  const double k_wall = pi * p_.contact.E_c * mean_radius_ * std::max(1, w.n_contacts);  // mirror-sphere springs
-  const double dt = sim_.time_step();
-  const double step = std::clamp(0.2 * (lateral_wall_stress() - pressure) * area / k_wall, -1e-3 * mean_radius_,
-                                 1e-3 * mean_radius_);
-  w.radial_velocity = step / dt;
-}
-
 // Section 3.2: "the confining pressure is first applied to all boundary particles (all-around
 // pressure) to reach an equilibrium state". The lateral pressure is ramped to p while both platens
 // are servo-controlled to the same stress; then p is held until both platens carry p within 1% and
@@ -216,33 +129,30 @@ void LaboratoryTest::servo_lateral_wall(double pressure) {
 void LaboratoryTest::confine(TestObserver* observer) {
   Progress& g = progress_;
   TestResult& r = result_;
-  const double target = p_.test.confining_pressure;
+  const double target = target_pressure_;
   const double dt = sim_.time_step();
   const double gain = 2e-3 * g.h0 / (p_.contact.E_c * dt);
   const std::int64_t ramp = std::max<std::int64_t>(
       2000, static_cast<std::int64_t>(3.0 * target / p_.contact.E_c / p_.test.strain_rate / dt));
   const std::int64_t max_hold = 200000;
   const std::int64_t interval = std::max(1, p_.output.history_interval);
-  if (has_lateral_wall_ && g.fixed_boundary.empty())
-    g.fixed_boundary = lateral_boundary_particles(sim_.particles(), radius_);
   std::vector<Wall>& w = sim_.walls();
   bool balanced = false;
   while (g.k < ramp + max_hold) {
     const std::int64_t k = ++g.k;
     const double pk = target * std::min(1.0, static_cast<double>(k) / ramp);
-    if (membrane_) membrane_->set_pressure(pk);
-    if (has_lateral_wall_) servo_lateral_wall(pk);
-    const double s_top = w[top_].force_on_wall.z() / area0_;
-    const double s_bot = -w[bottom_].force_on_wall.z() / area0_;
-    w[top_].velocity = Vec3(0, 0, -gain * (pk - s_top));
-    w[bottom_].velocity = Vec3(0, 0, gain * (pk - s_bot));
+    lateral_->hold_pressure(sim_, pk);
+    const double s_top = w[platens_.top].force_on_wall.z() / area0_;
+    const double s_bot = -w[platens_.bottom].force_on_wall.z() / area0_;
+    w[platens_.top].velocity = Vec3(0, 0, -gain * (pk - s_top));
+    w[platens_.bottom].velocity = Vec3(0, 0, gain * (pk - s_bot));
     sim_.step();
     if (k % interval != 0) continue;
-    const HistoryRow row = sample_row(sim_, top_, bottom_, area0_, radius_, 0, pk, g.h0, lateral_boundary(), gauge_);
+    const HistoryRow row = sample(0, pk);
     r.history.push_back(row);
     if (observer) observer->on_sample(sim_, row, std::min(1.0, static_cast<double>(k) / ramp) * 0.1);
     if (k >= ramp) {
-      const bool lateral_ok = !has_lateral_wall_ || std::abs(lateral_wall_stress() - target) < 0.01 * target;
+      const bool lateral_ok = lateral_->at_pressure(sim_, target, 0.01);
       const bool ok = std::abs(row.stress_top - target) < 0.01 * target &&
                       std::abs(row.stress_bottom - target) < 0.01 * target && row.unbalanced_force_ratio < 1e-2 &&
                       lateral_ok;
@@ -254,8 +164,8 @@ void LaboratoryTest::confine(TestObserver* observer) {
     }
     if (observer) observer->on_safe_point(*this);
   }
-  w[top_].velocity.setZero();
-  w[bottom_].velocity.setZero();
+  w[platens_.top].velocity.setZero();
+  w[platens_.bottom].velocity.setZero();
   r.confinement_steps = sim_.step_count() - g.step0;
   if (!balanced) r.stop_reason = "confinement_not_balanced";
   if (!r.history.empty()) {
@@ -277,17 +187,17 @@ void LaboratoryTest::begin_axial() {
   s.reference_position = s.position;
   gauge_ = axial_gauge(s, 0.5);
   g.stage = 1;
-  g.h0 = gap_between(sim_, top_, bottom_);
+  g.h0 = platen_gap(sim_, platens_);
   result_.height0 = g.h0;
   result_.gauge_length = gauge_.length;
-  if (!membrane_) g.fixed_boundary = lateral_boundary_particles(s, radius_);
+  lateral_->begin_axial(s);
   g.bonds0 = static_cast<std::int64_t>(sim_.n_bonds());
   g.failures0 = sim_.n_failures(FailureMode::tensile) + sim_.n_failures(FailureMode::shear);
   g.axial0 = sim_.step_count();
   g.increment = p_.test.strain_increment * g.h0;
   const double sign = p_.test.type == TestKind::tension ? -1.0 : 1.0;  // +1: compression
   const bool incremental = p_.test.loading == LoadingMode::incremental;
-  sim_.walls()[top_].velocity = incremental ? Vec3::Zero() : Vec3(0, 0, -sign * p_.test.strain_rate * g.h0);
+  sim_.walls()[platens_.top].velocity = incremental ? Vec3::Zero() : Vec3(0, 0, -sign * p_.test.strain_rate * g.h0);
 }
 
 void LaboratoryTest::load_axially(TestObserver* observer) {
@@ -299,19 +209,19 @@ void LaboratoryTest::load_axially(TestObserver* observer) {
   const std::int64_t interval = std::max(1, p_.output.history_interval);
   const double frame_strain = p_.output.vtk_frames > 0 ? p_.test.max_strain / p_.output.vtk_frames : 0.0;
   const std::int64_t ci_threshold = std::max<std::int64_t>(1, static_cast<std::int64_t>(0.005 * g.bonds0));
-  const double pressure = r.confining_pressure;
-  const Wall& top = sim_.walls()[top_];
-  const Wall& bottom = sim_.walls()[bottom_];
+  const double pressure = target_pressure_;
+  const Wall& top = sim_.walls()[platens_.top];
+  const Wall& bottom = sim_.walls()[platens_.bottom];
   while (true) {
     if (incremental) {
       // Section 3.2: "the top-end displacement is increased by a certain amount, and this
       // displacement is then kept constant until the system reaches equilibrium", judged by the
       // balance of the two platen stresses.
-      sim_.translate_wall(top_, Vec3(0, 0, -sign * g.increment));
+      sim_.translate_wall(platens_.top, Vec3(0, 0, -sign * g.increment));
       int held = 0;
       bool balanced = false;
       while (held < p_.test.max_hold_steps) {
-        if (has_lateral_wall_) servo_lateral_wall(pressure);
+        lateral_->hold_pressure(sim_, pressure);
         sim_.step();
         ++held;
         const double st = top.force_on_wall.z(), sb = -bottom.force_on_wall.z();
@@ -326,16 +236,16 @@ void LaboratoryTest::load_axially(TestObserver* observer) {
       if (balanced && held < 100)
         g.increment = std::min(1.5 * g.increment, 5.0 * p_.test.strain_increment * g.h0);
     } else {
-      if (has_lateral_wall_) servo_lateral_wall(pressure);
+      lateral_->hold_pressure(sim_, pressure);
       sim_.step();
     }
     const std::int64_t k = sim_.step_count() - g.axial0;
-    const double strain = sign * (g.h0 - gap_between(sim_, top_, bottom_)) / g.h0;  // loading strain, positive
+    const double strain = sign * (g.h0 - platen_gap(sim_, platens_)) / g.h0;  // loading strain, positive
     std::string stop;
     if (strain >= p_.test.max_strain) stop = "max_strain";
     if (!incremental && k % interval != 0 && stop.empty()) continue;
 
-    const HistoryRow row = sample_row(sim_, top_, bottom_, area0_, radius_, 1, pressure, g.h0, lateral_boundary(), gauge_);
+    const HistoryRow row = sample(1, pressure);
     r.history.push_back(row);
     const double stress = sign * 0.5 * (row.stress_top + row.stress_bottom);  // loading stress, positive
     g.curve.push_back({strain, stress - (tension ? 0.0 : pressure), sign * row.lateral_strain,
@@ -375,12 +285,11 @@ void LaboratoryTest::load_axially(TestObserver* observer) {
 
 void LaboratoryTest::finish() {
   TestResult& r = result_;
-  if (membrane_) {
-    r.membrane_gained = membrane_->gained();
-    r.membrane_lost = membrane_->lost();
-    r.membrane_particles = membrane_->boundary().size();
-    r.membrane_area = membrane_->area_used();
-  }
+  const LateralBoundaryReport b = lateral_->report();
+  r.membrane_gained = b.gained;
+  r.membrane_lost = b.lost;
+  r.membrane_particles = b.particles;
+  r.membrane_area = b.area;
   r.steps = sim_.step_count() - progress_.step0;
   r.n_bonds_final = sim_.n_bonds();
 }
@@ -398,25 +307,26 @@ TestResult LaboratoryTest::run(TestObserver* observer) {
 }
 
 void LaboratoryTest::save_state(StateWriter& w) const {
-  w.tag("rockdem laboratory test v2");
+  w.tag("rockdem laboratory test v3");
   TestResult r = result_;
   r.wall_s = wall_s_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start_).count();
   result_io(w, r);
   progress_io(w, progress_);
-  w.value(membrane_ != nullptr);
-  if (membrane_) membrane_->save_state(w);
+  w.value(std::string(lateral_->name()));
+  lateral_->save_state(w);
   sim_.save_state(w);
 }
 
 void LaboratoryTest::load_state(StateReader& r) {
-  r.tag("rockdem laboratory test v2");
+  r.tag("rockdem laboratory test v3");
   result_io(r, result_);
   progress_io(r, progress_);
-  bool has_membrane = false;
-  r.value(has_membrane);
-  if (has_membrane != (membrane_ != nullptr))
-    throw std::runtime_error("checkpoint: it was written by a test with another lateral boundary");
-  if (membrane_) membrane_->load_state(r);
+  std::string boundary;
+  r.value(boundary);
+  if (boundary != lateral_->name())
+    throw std::runtime_error("checkpoint: it was written by a test with another lateral boundary (" + boundary +
+                             ", this input: " + lateral_->name() + ")");
+  lateral_->load_state(r);
   sim_.load_state(r);
   // The gauge is a function of the reference positions, which the simulation state carries.
   if (progress_.stage >= 1) gauge_ = axial_gauge(sim_.particles(), 0.5);
@@ -424,10 +334,9 @@ void LaboratoryTest::load_state(StateReader& r) {
   resumed_ = true;
 }
 
-void register_deformable_platens(DeformablePlatenFactory factory) { deformable_platen_factory() = std::move(factory); }
-
-TestResult run_laboratory_test(Simulation& sim, const Parameters& p, TestObserver* observer) {
-  LaboratoryTest test(sim, p);
+TestResult run_laboratory_test(Simulation& sim, const Parameters& p, TestObserver* observer,
+                               const DeformablePlatenFactory& deformable) {
+  LaboratoryTest test(sim, p, deformable);
   return test.run(observer);
 }
 

@@ -191,4 +191,16 @@ MacroProperties macro_properties(const std::vector<StressStrainPoint>& curve) {
   return m;
 }
 
+Eigen::Matrix3d average_stress(const Simulation& sim, const std::vector<char>& in_region, double volume) {
+  const Particles& s = sim.particles();
+  const ContactList& c = sim.contacts();
+  Eigen::Matrix3d sigma = Eigen::Matrix3d::Zero();
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    if (c.state[k] == BondState::separated || !in_region[c.a[k]] || !in_region[c.b[k]]) continue;
+    const Vec3 l = s.position[c.b[k]] - s.position[c.a[k]];
+    sigma -= l * c.force_on_b[k].transpose();  // a stretched bond pulls b towards a: tension > 0
+  }
+  return sigma / volume;
+}
+
 }  // namespace dem

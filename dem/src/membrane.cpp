@@ -117,4 +117,14 @@ void membrane_io(IO& io, M& m) {
 void Membrane::save_state(StateWriter& w) const { membrane_io(w, *this); }
 void Membrane::load_state(StateReader& r) { membrane_io(r, *this); }
 
+MembraneBoundary::MembraneBoundary(Simulation& sim, double initial_lateral_area, int reidentify_interval,
+                                   bool current_area)
+    : membrane_(std::make_shared<Membrane>(0.0, initial_lateral_area, reidentify_interval, current_area)) {
+  sim.add_hook(membrane_);
+}
+
+LateralBoundaryReport MembraneBoundary::report() const {
+  return {membrane_->gained(), membrane_->lost(), membrane_->boundary().size(), membrane_->area_used()};
+}
+
 }  // namespace dem

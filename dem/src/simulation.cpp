@@ -107,7 +107,7 @@ double Simulation::critical_time_step() const {
   }
   for (const Wall& w : walls_) {
     for (const std::int32_t i : w.candidates) {
-      const double kn = pi * w.E_c * s.radius[i];
+      const double kn = wall_normal_stiffness(w.E_c, s.radius[i]);
       kt[i] += kn * (1.0 + w.ks_kn * (1.0 + s.radius[i] * std::sqrt(s.mass[i] / s.inertia[i])));
       kr[i] += w.ks_kn * kn * s.radius[i] * s.radius[i];
     }
@@ -192,7 +192,6 @@ void Simulation::compute_contact_forces() {
         ContactStateRef{c.state[k], c.shear_displacement[k], c.equilibrium_distance[k], c.cohesion_force[k],
                         c.tan_phi[k], c.kn[k], c.ks[k], c.tensile_force_limit[k]},
         g, tan_phi_r, released, release, cn, cs, v_rel);
-    if (f.failure == FailureMode::tensile || f.failure == FailureMode::shear) c.tensile_force_limit[k] = 0.0;
     c.force_on_b[k] = f.force_on_b;
     c.moment_direction[k] = g.normal.cross(f.shear_force_on_a);
     c.arm_a[k] = g.arm_a;
@@ -348,7 +347,7 @@ Energy Simulation::energy() const {
     for (const std::int32_t i : w.candidates) {
       Vec3 n;
       const double h = w.gap(s.position[i], n);
-      const double kn = pi * w.E_c * s.radius[i];
+      const double kn = wall_normal_stiffness(w.E_c, s.radius[i]);
       const double delta = w.glue_distance[i] > 0.0 ? w.glue_distance[i] - h : s.radius[i] - h;
       if (delta <= 0.0 && w.glue_distance[i] <= 0.0) continue;
       e.normal_spring += 0.5 * kn * delta * delta;

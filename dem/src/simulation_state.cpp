@@ -24,24 +24,7 @@ void particles_io(IO& io, P& s) {
 template <class IO, class C>
 void contacts_io(IO& io, C& c) {
   io.tag("contacts");
-  io.values(c.a);
-  io.values(c.b);
-  io.values(c.equilibrium_distance);
-  io.values(c.kn);
-  io.values(c.ks);
-  io.values(c.tensile_force_limit);
-  io.values(c.cohesion_force);
-  io.values(c.tan_phi);
-  io.values(c.point_fraction);
-  io.values(c.state);
-  io.values(c.shear_displacement);
-  io.values(c.normal);
-  io.values(c.force_on_b);
-  io.values(c.moment_direction);
-  io.values(c.arm_a);
-  io.values(c.arm_b);
-  io.values(c.normal_force);
-  io.values(c.failure);
+  ContactList::for_each_field(c, [&io](auto& v) { io.values(v); });
 }
 
 template <class IO, class W>

@@ -1,5 +1,6 @@
 #include "dem/wall.hpp"
 
+#include "dem/contact_law.hpp"
 #include "dem/parameters.hpp"
 
 #include <cmath>
@@ -48,6 +49,7 @@ void Wall::apply(Particles& s, double dt) {
   double normal_sum = 0.0;
   int touching = 0;
   const bool deformable = !surface_offset.empty();
+  const WallContactParameters law{E_c, ks_kn, friction, glue_shear};
   if (record_forces && force_from_particle.size() != s.size()) {
     force_from_particle.assign(s.size(), Vec3::Zero());
     contact_point.assign(s.size(), Vec3::Zero());
@@ -64,39 +66,21 @@ void Wall::apply(Particles& s, double dt) {
       us.setZero();
       continue;
     }
-    const double kn = pi * E_c * r;  // mirror-sphere stiffness, see the header
-    const double ks = ks_kn * kn;
-    const double fn = glued ? kn * (glue_distance[i] - h) : kn * (r - h);
     // Velocity of the sphere's material point at the contact relative to the wall.
     Vec3 v_wall = velocity;
     if (shape == WallShape::cylinder) v_wall = -radial_velocity * n;
     if (deformable) v_wall += surface_rate[i];
     const Vec3 arm = -h * n;  // centre -> contact point
     const Vec3 v_rel = s.velocity[i] + s.angular_velocity[i].cross(arm) - v_wall;
-    us -= n * n.dot(us);  // keep on the (possibly turning) tangent plane
-    us += (v_rel - n * n.dot(v_rel)) * dt;
-    Vec3 fs = -ks * us;
-    if (glued && !glue_shear) {
-      us.setZero();
-      fs.setZero();
-    } else if (!glued) {
-      const double limit = friction * fn;
-      const double fs2 = fs.squaredNorm();
-      if (fs2 > limit * limit) {
-        const double scale = fs2 > 0.0 ? limit / std::sqrt(fs2) : 0.0;
-        us *= scale;
-        fs *= scale;
-      }
-    }
-    const Vec3 f = fn * n + fs;
-    s.force[i] += f;
-    s.torque[i] += arm.cross(fs);
-    total -= f;
+    const WallContactForce c = apply_wall_contact_law(law, r, h, n, v_rel, glue_distance[i], dt, us);
+    s.force[i] += c.force;
+    s.torque[i] += arm.cross(c.shear_force);
+    total -= c.force;
     if (record_forces) {
-      force_from_particle[i] = -f;
+      force_from_particle[i] = -c.force;
       contact_point[i] = s.position[i] - h * n;
     }
-    normal_sum += fn;
+    normal_sum += c.normal_force;
     ++touching;
   }
   force_on_wall = total;

@@ -1,5 +1,6 @@
 #include "verification/elastic_probe.hpp"
 
+#include "dem/bonded_specimen.hpp"
 #include "dem/laboratory_test.hpp"
 #include "dem/measurement.hpp"
 #include "verification/strain_measures.hpp"
@@ -83,7 +84,8 @@ dem::Parameters elastic_probe_parameters(dem::Parameters p) {
   return p;
 }
 
-ElasticProbeResult elastic_compression(const dem::Particles& packing, dem::Parameters p, double equilibrium_ratio,
+ElasticProbeResult elastic_compression(const dem::Particles& packing, dem::Parameters p,
+                                       const dem::DeformablePlatenFactory& deformable, double equilibrium_ratio,
                                        std::int64_t max_hold_steps) {
   const auto t0 = std::chrono::steady_clock::now();
   p = elastic_probe_parameters(p);
@@ -91,7 +93,7 @@ ElasticProbeResult elastic_compression(const dem::Particles& packing, dem::Param
   dem::Parameters seat = p;
   seat.test.max_strain = seat_strain;
   auto sim = dem::make_bonded_simulation(packing, seat);
-  dem::LaboratoryTest test(*sim, seat);
+  dem::LaboratoryTest test(*sim, seat, deformable);
   const dem::TestResult loading = test.run();
   ElasticProbeResult r;
   for (const dem::HistoryRow& row : loading.history) {
@@ -153,7 +155,8 @@ ElasticProbeResult elastic_compression(const dem::Particles& packing, dem::Param
   return r;
 }
 
-ConfinedResult confined_compression(const dem::Particles& packing, dem::Parameters p, double pressure) {
+ConfinedResult confined_compression(const dem::Particles& packing, dem::Parameters p, double pressure,
+                                    const dem::DeformablePlatenFactory& deformable) {
   const auto t0 = std::chrono::steady_clock::now();
   without_failure(p);
   p.test.type = dem::TestKind::hydrostatic;
@@ -168,7 +171,7 @@ ConfinedResult confined_compression(const dem::Particles& packing, dem::Paramete
   for (int k = 0; k < 2; ++k) {
     p.test.confining_pressure = level[k];
     auto sim = dem::make_bonded_simulation(packing, p);
-    dem::LaboratoryTest test(*sim, p);
+    dem::LaboratoryTest test(*sim, p, deformable);
     const dem::TestResult t = test.run();
     r.balanced = r.balanced && t.stop_reason == "confined";
     if (!t.history.empty()) ev[k] = t.history.back().volumetric_strain;

@@ -115,8 +115,8 @@ private:
   double relaxation_ = 1.0;
 };
 
-// Registers FEM platens with dem's laboratory tests (platens.type: fem). The hooks created are
-// kept in `created` (if given) so a program can write their fields.
-void register_fem_platens(std::vector<std::shared_ptr<FemPlatenHook>>* created = nullptr);
+// The factory dem's laboratory tests take for platens.type: fem (dem/platens.hpp). The hooks it
+// creates are kept in `created` (if given; it must outlive the test) so a program can write their fields.
+dem::DeformablePlatenFactory fem_platens(std::vector<std::shared_ptr<FemPlatenHook>>* created = nullptr);
 
 }  // namespace coupling

@@ -6,6 +6,8 @@
 //   - pair_geometry():       normal, distance, contact point, relative velocity at the contact point
 //   - carry_shear_displacement(): keeps the stored shear vector on the moving contact plane (Sec. 2.2)
 //   - apply_contact_law():   Eq. 1 normal force, Eq. 2 incremental shear force, Eqs. 4-5 failure
+//   - apply_wall_contact_law(): the same for a sphere on a wall (its mirror image), with Coulomb
+//                            friction or glue instead of a bond
 // Eq. 3 (moments at the contact point) is applied where the forces are gathered onto the spheres
 // (dem/simulation.cpp) from the shear force and the two lever arms returned here.
 //
@@ -179,7 +181,7 @@ struct ContactStateRef {
   double& tan_phi;
   double& kn;
   double& ks;
-  double tensile_force_limit;
+  double& tensile_force_limit;  // T A_c; 0 once the bond has failed
 };
 
 // What an unbonded contact becomes when its spheres move apart past the release distance: a
@@ -225,6 +227,7 @@ DEM_HOT_INLINE ContactForce apply_contact_law(ContactStateRef c, const PairGeome
     if (fn < -c.tensile_force_limit) {  // Eq. 4: tensile failure, the force drops to zero
       c.state = BondState::cohesionless;
       c.cohesion_force = 0.0;
+      c.tensile_force_limit = 0.0;
       c.shear_displacement.setZero();
       out.failure = FailureMode::tensile;
       return out;
@@ -233,6 +236,7 @@ DEM_HOT_INLINE ContactForce apply_contact_law(ContactStateRef c, const PairGeome
     if (fs.squaredNorm() > shear_strength * shear_strength || shear_strength < 0.0) {
       c.state = BondState::residual;  // cohesion lost, phi -> phi_r (Section 2.3)
       c.cohesion_force = 0.0;
+      c.tensile_force_limit = 0.0;
       c.tan_phi = tan_phi_residual;
       out.failure = FailureMode::shear;
     }
@@ -275,6 +279,61 @@ DEM_HOT_INLINE ContactForce apply_contact_law(ContactStateRef c, const PairGeome
   out.normal_force = fn;
   out.force_on_b = (fn - normal_dashpot * vn) * n + shear_on_b;
   out.shear_force_on_a = -shear_on_b;
+  return out;
+}
+
+// A sphere touching a wall (dem/wall.hpp) feels the law of a sphere touching its mirror image:
+// D_eq = 2R, so the spring to the mirror is K_n = pi E_c (2R) / 4 (Section 4.1) and, since the
+// sphere approaches its mirror twice as fast as the wall, the sphere-wall stiffness is
+// 2 K_n = pi E_c R; K_s = (K_s/K_n) times that.
+inline double wall_normal_stiffness(double E_c, double radius) { return pi * E_c * radius; }
+
+// How one wall treats a touching sphere.
+struct WallContactParameters {
+  double E_c;       // Pa, the particle modulus the stiffness follows from
+  double ks_kn;
+  double friction;  // Coulomb coefficient of an unglued contact
+  bool glue_shear;  // a glued sphere also holds tangentially (false: normal spring only)
+};
+
+struct WallContactForce {
+  Vec3 force = Vec3::Zero();        // on the sphere, at the contact point
+  Vec3 shear_force = Vec3::Zero();  // its tangential part (for the moment about the centre)
+  double normal_force = 0.0;        // compression positive
+};
+
+// One sphere on one wall over one time step. `gap` is the centre-to-surface distance, `n` the
+// inward normal, `v_rel` the velocity of the sphere's material point at the contact relative to
+// the wall surface; `glue_distance` > 0 makes the contact an unbreakable bond at that distance
+// (direct tension, Section 4.4). Updates the stored shear displacement u_s (Eq. 2 incremental,
+// kept on the possibly turning tangent plane; scaled back to the slip limit mu F_n when sliding).
+// The caller skips an unglued sphere with gap >= R (no contact; u_s reset).
+DEM_HOT_INLINE WallContactForce apply_wall_contact_law(const WallContactParameters& w, double radius, double gap,
+                                                       const Vec3& n, const Vec3& v_rel, double glue_distance,
+                                                       double dt, Vec3& us) {
+  const bool glued = glue_distance > 0.0;
+  const double kn = wall_normal_stiffness(w.E_c, radius);
+  const double ks = w.ks_kn * kn;
+  const double fn = glued ? kn * (glue_distance - gap) : kn * (radius - gap);  // Eq. 1 with D_eq = 2R
+  us -= n * n.dot(us);
+  us += (v_rel - n * n.dot(v_rel)) * dt;
+  Vec3 fs = -ks * us;
+  if (glued && !w.glue_shear) {
+    us.setZero();
+    fs.setZero();
+  } else if (!glued) {
+    const double limit = w.friction * fn;
+    const double fs2 = fs.squaredNorm();
+    if (fs2 > limit * limit) {
+      const double scale = fs2 > 0.0 ? limit / std::sqrt(fs2) : 0.0;
+      us *= scale;
+      fs *= scale;
+    }
+  }
+  WallContactForce out;
+  out.force = fn * n + fs;
+  out.shear_force = fs;
+  out.normal_force = fn;
   return out;
 }
 

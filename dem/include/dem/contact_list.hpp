@@ -7,6 +7,7 @@
 #include "dem/parameters.hpp"
 
 #include <cstdint>
+#include <tuple>
 #include <vector>
 
 namespace dem {
@@ -29,6 +30,27 @@ struct ContactList {
   std::vector<double> arm_a, arm_b;
   std::vector<double> normal_force;          // F_n, compression positive
   std::vector<FailureMode> failure;          // failure in the last step
+
+  // Every per-contact field, in checkpoint order: clear, reserve, copy and the checkpoint derive
+  // from this one list, so a new field is declared in the struct and here, nowhere else.
+  static constexpr auto fields() {
+    return std::make_tuple(&ContactList::a, &ContactList::b, &ContactList::equilibrium_distance, &ContactList::kn,
+                           &ContactList::ks, &ContactList::tensile_force_limit, &ContactList::cohesion_force,
+                           &ContactList::tan_phi, &ContactList::point_fraction, &ContactList::state,
+                           &ContactList::shear_displacement, &ContactList::normal, &ContactList::force_on_b,
+                           &ContactList::moment_direction, &ContactList::arm_a, &ContactList::arm_b,
+                           &ContactList::normal_force, &ContactList::failure);
+  }
+  // f(field) for each per-contact vector of `list` (a ContactList, const or not).
+  template <class List, class F>
+  static void for_each_field(List& list, F&& f) {
+    std::apply([&](auto... field) { (f(list.*field), ...); }, fields());
+  }
+  // f(field of `to`, same field of `from`) for each per-contact vector.
+  template <class F>
+  static void for_each_field_pair(ContactList& to, const ContactList& from, F&& f) {
+    std::apply([&](auto... field) { (f(to.*field, from.*field), ...); }, fields());
+  }
 
   std::size_t size() const { return a.size(); }
   void clear();

@@ -8,9 +8,9 @@
 //   hydrostatic: the confinement stage alone, recording volumetric strain against pressure.
 //   tension:     spheres within the interaction range of the platens are glued to them
 //                (unbreakable, Section 4.4); the top platen is pulled up at strain_rate * H0.
-// Confinement is by the membrane (test.lateral_boundary: membrane) or by a rigid, frictionless
-// cylindrical wall whose radius is servo-controlled to the pressure (servo_wall), the conventional
-// alternative, so the two can be compared on one specimen.
+// The platens (dem/platens.hpp) are rigid or deformable; the lateral surface (dem/lateral_boundary.hpp)
+// is confined by the membrane (test.lateral_boundary: membrane) or by a rigid, frictionless
+// cylindrical wall servo-controlled to the pressure (servo_wall), or left free.
 // Axial loading is either at constant platen velocity (test.loading: velocity), or as the paper
 // does it (incremental): the top platen jumps by an increment, then holds until the top and bottom
 // platen stresses differ by less than test.balance_tolerance; the increment grows by 1.5 (up to 5x
@@ -26,14 +26,13 @@
 // forces) is sampled beside the platen stress.
 #pragma once
 
+#include "dem/lateral_boundary.hpp"
 #include "dem/measurement.hpp"
 #include "dem/parameters.hpp"
+#include "dem/platens.hpp"
 #include "dem/simulation.hpp"
 
-#include <Eigen/Core>
-
 #include <chrono>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -96,18 +95,14 @@ struct TestObserver {
   virtual void on_finish(const Simulation&, const TestResult&) {}
 };
 
-// Bonds the packing (Section 2.1) and returns the engine ready for a test.
-std::unique_ptr<Simulation> make_bonded_simulation(Particles s, const Parameters& p);
-
-class Membrane;
-
 // One laboratory test on one simulation, resumable: run() goes from wherever the test is to its end,
 // and save_state / load_state carry the simulation, the lateral boundary and the protocol's own
 // progress through a checkpoint, so a resumed test finishes bit for bit as an uninterrupted one.
 class LaboratoryTest {
 public:
-  // Adds the platens and the lateral boundary (membrane or servo wall) to a bonded simulation.
-  LaboratoryTest(Simulation& sim, const Parameters& p);
+  // Adds the platens and the lateral boundary (membrane, servo wall or free surface) to a bonded
+  // simulation; `deformable` makes the platens of platens.type: fem.
+  LaboratoryTest(Simulation& sim, const Parameters& p, const DeformablePlatenFactory& deformable = {});
   ~LaboratoryTest();
   TestResult run(TestObserver* observer = nullptr);
   void save_state(StateWriter& w) const;
@@ -125,26 +120,22 @@ public:
     double increment = 0.0;        // m, incremental loading
     std::int64_t bonds0 = 0, failures0 = 0;
     std::vector<StressStrainPoint> curve;
-    std::vector<std::int32_t> fixed_boundary;
   };
 
 private:
   void confine(TestObserver* observer);
   void begin_axial();
   void load_axially(TestObserver* observer);
-  void servo_lateral_wall(double pressure);
-  double lateral_wall_stress() const;  // Pa, normal load on the servo wall over its area
   void finish();
-  const std::vector<std::int32_t>& lateral_boundary() const;
+  HistoryRow sample(int stage, double pressure) const;
 
   Simulation& sim_;
   Parameters p_;
-  std::size_t bottom_ = 0, top_ = 0, lateral_wall_ = 0;
-  bool has_lateral_wall_ = false;
-  double radius_ = 0.0, area0_ = 0.0, lateral_area0_ = 0.0, mean_radius_ = 0.0;
-  std::shared_ptr<Membrane> membrane_;
+  double target_pressure_ = 0.0;  // Pa, the confining pressure this test holds (0: unconfined)
+  double radius_ = 0.0, area0_ = 0.0;
+  Platens platens_;
+  std::unique_ptr<LateralBoundary> lateral_;
   AxialGauge gauge_;  // from the reference positions at the start of axial loading
-  std::vector<std::shared_ptr<ForceHook>> platen_hooks_;
   TestResult result_;
   Progress progress_;
   double wall_s_before_ = 0.0;  // wall time of the run before a resume
@@ -152,18 +143,8 @@ private:
   bool resumed_ = false;
 };
 
-// Deformable platens live above the engine (coupling/, with deal.II): a program that links them
-// registers a factory that turns the plane wall `wall` into a deformable platen by returning the
-// hook that updates its surface. platens.type: fem without a registered factory is an error.
-using DeformablePlatenFactory =
-    std::function<std::shared_ptr<ForceHook>(Simulation& sim, std::size_t wall, const Parameters& p)>;
-void register_deformable_platens(DeformablePlatenFactory factory);
-
 // Runs the test that p.test.type names from the start.
-TestResult run_laboratory_test(Simulation& sim, const Parameters& p, TestObserver* observer = nullptr);
-
-// Average (Love-Weber) stress tensor, tension positive, of the contacts whose spheres both satisfy
-// `in_region`, over the volume `volume` (m^3).
-Eigen::Matrix3d average_stress(const Simulation& sim, const std::vector<char>& in_region, double volume);
+TestResult run_laboratory_test(Simulation& sim, const Parameters& p, TestObserver* observer = nullptr,
+                               const DeformablePlatenFactory& deformable = {});
 
 }  // namespace dem

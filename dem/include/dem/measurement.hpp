@@ -5,6 +5,8 @@
 
 #include "dem/simulation.hpp"
 
+#include <Eigen/Core>
+
 #include <cstdint>
 #include <vector>
 
@@ -73,5 +75,10 @@ MacroProperties macro_properties(const std::vector<StressStrainPoint>& curve);
 
 // Least-squares slope of y against x.
 double least_squares_slope(const std::vector<double>& x, const std::vector<double>& y);
+
+// Average (Love-Weber) stress tensor, tension positive, of the contacts whose spheres both satisfy
+// `in_region`, over the volume `volume` (m^3): sigma = -(1/V) sum over contacts of l f^T, with l
+// from a to b and f the force on b.
+Eigen::Matrix3d average_stress(const Simulation& sim, const std::vector<char>& in_region, double volume);
 
 }  // namespace dem

@@ -12,6 +12,7 @@
 // exert no torque about the axis; the net force is not zero in general and is reported.
 #pragma once
 
+#include "dem/lateral_boundary.hpp"
 #include "dem/simulation.hpp"
 
 #include <cstdint>
@@ -37,7 +38,6 @@ public:
   double axial_torque() const { return axial_torque_; }   // N m about the specimen axis
   std::int64_t gained() const { return gained_; }         // spheres added over all re-identifications
   std::int64_t lost() const { return lost_; }
-  bool uses_current_area() const { return current_area_; }
 
   void save_state(StateWriter& w) const;  // checkpoints (dem/state_io.hpp)
   void load_state(StateReader& r);
@@ -57,6 +57,22 @@ private:
   double area_used_ = 0.0, sum_ = 0.0, axial_torque_ = 0.0;
   Vec3 net_force_ = Vec3::Zero();
   std::int64_t gained_ = 0, lost_ = 0;
+};
+
+// The membrane as a test's lateral boundary (dem/lateral_boundary.hpp): it adds the Eq. 6 hook to
+// the simulation and sets its pressure before every step.
+class MembraneBoundary : public LateralBoundary {
+public:
+  MembraneBoundary(Simulation& sim, double initial_lateral_area, int reidentify_interval, bool current_area);
+  const char* name() const override { return "membrane"; }
+  void hold_pressure(Simulation&, double pressure) override { membrane_->set_pressure(pressure); }
+  const std::vector<std::int32_t>& particles() const override { return membrane_->boundary(); }
+  LateralBoundaryReport report() const override;
+  void save_state(StateWriter& w) const override { membrane_->save_state(w); }
+  void load_state(StateReader& r) override { membrane_->load_state(r); }
+
+private:
+  std::shared_ptr<Membrane> membrane_;
 };
 
 }  // namespace dem

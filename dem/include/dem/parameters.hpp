@@ -22,7 +22,7 @@ enum class PlatenKind { rigid, fem };
 enum class LoadingMode { incremental, velocity };
 // Confinement of triaxial and hydrostatic tests: the paper's membrane (Sec. 3.1, Eq. 6), or the
 // conventional rigid cylindrical wall whose radius is servo-controlled to the confining pressure.
-enum class LateralBoundary { membrane, servo_wall };
+enum class LateralBoundaryKind { membrane, servo_wall };
 
 // Where contacts that form after packing put their equilibrium distance (Section 2.1). The paper
 // uses the interaction range, lambda (Ra + Rb); sum_of_radii makes late contacts start at touch.
@@ -74,7 +74,7 @@ struct TestParameters {
   double strain_increment = 2e-5;    // incremental loading: first axial strain increment
   double balance_tolerance = 0.01;   // |top - bottom| / mean platen stress that accepts an increment
   int max_hold_steps = 20000;        // an increment is accepted unbalanced after this many steps
-  LateralBoundary lateral_boundary = LateralBoundary::membrane;
+  LateralBoundaryKind lateral_boundary = LateralBoundaryKind::membrane;
   int membrane_interval = 100;       // steps between re-identifications of the membrane spheres
   bool membrane_current_area = false; // Eq. 6 with the current (bulged) lateral area, not the initial
 };

@@ -1,9 +1,8 @@
 // Rigid walls: planes (loading platens) and the inside of a cylinder (the packing container, and the
-// servo-controlled lateral wall of a later issue). A sphere touching a wall feels the contact law of a
-// sphere touching its mirror image: D_eq = 2R, so the spring to the mirror is K_n = pi E_c (2R) / 4
-// and, since the sphere approaches its mirror twice as fast as the wall, the sphere-wall stiffness is
-// 2 K_n = pi E_c R. K_s = (K_s/K_n) times that. Walls are frictionless, Coulomb (coefficient mu), or
-// glued (an unbreakable bond at the distance found when gluing, for direct tension).
+// servo-controlled lateral wall, dem/servo_wall.hpp). A sphere touching a wall feels the law of a
+// sphere touching its mirror image (dem/contact_law.hpp: apply_wall_contact_law, stiffness
+// pi E_c R). Walls are frictionless, Coulomb (coefficient mu), or glued (an unbreakable bond at the
+// distance found when gluing, for direct tension).
 #pragma once
 
 #include "dem/particles.hpp"

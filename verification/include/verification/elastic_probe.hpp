@@ -26,6 +26,7 @@
 #pragma once
 
 #include "dem/parameters.hpp"
+#include "dem/platens.hpp"
 #include "dem/particles.hpp"
 
 #include <Eigen/Core>
@@ -62,6 +63,7 @@ struct ElasticProbeResult {
 dem::Parameters elastic_probe_parameters(dem::Parameters p);
 
 ElasticProbeResult elastic_compression(const dem::Particles& packing, dem::Parameters p,
+                                       const dem::DeformablePlatenFactory& deformable = {},
                                        double equilibrium_ratio = 1e-4, std::int64_t max_hold_steps = 200000);
 
 struct ConfinedResult {
@@ -74,7 +76,8 @@ struct ConfinedResult {
   bool balanced = false;
 };
 
-ConfinedResult confined_compression(const dem::Particles& packing, dem::Parameters p, double pressure);
+ConfinedResult confined_compression(const dem::Particles& packing, dem::Parameters p, double pressure,
+                                    const dem::DeformablePlatenFactory& deformable = {});
 
 // The bonds of the packing as bonded at the start of a test: unit normals, branch lengths (m),
 // springs (N/m) and the specimen volume (m^3), for the micromechanical estimates.

@@ -1,0 +1,42 @@
+#!/bin/bash
+# Bit-for-bit regression between two rockdem binaries (a refactor must not change a single digit):
+#   scripts/compare-builds.sh OLD_ROCKDEM NEW_ROCKDEM [WORKDIR]
+# Runs a set of small laboratory tests (every protocol, both lateral boundaries, both loading
+# modes, rigid / frictional / glued / FEM platens) on one small packing with each binary and
+# compares history.csv, cracks.csv and summary.json (without the wall-clock fields). Prints one
+# line per case and exits non-zero if any output differs. About 5 min per binary on 2 cores.
+# Outputs already in WORKDIR/old (from an earlier comparison with the same OLD_ROCKDEM) are reused.
+set -euo pipefail
+old=$1 new=$2 work=${3:-$(mktemp -d)}
+small=(--set specimen.particles=400 --set specimen.diameter_mm=8 --set specimen.height_mm=16 --set specimen.porosity=0.44
+       --set output.vtk_frames=0 --set output.history_interval_steps=50 --set output.checkpoint_interval_steps=0)
+cases=(
+  "uniaxial|--set test.type=uniaxial --set test.max_strain=0.012"
+  "uniaxial_incremental|--set test.type=uniaxial --set test.loading=incremental --set test.max_strain=0.002"
+  "triaxial_membrane|--set test.type=triaxial --set test.confining_MPa=10 --set test.max_strain=0.004"
+  "triaxial_servo_wall|--set test.type=triaxial --set test.confining_MPa=10 --set test.lateral_boundary=servo_wall --set test.max_strain=0.004"
+  "hydrostatic|--set test.type=hydrostatic --set test.confining_MPa=20"
+  "tension|--set test.type=tension --set test.max_strain=0.002"
+  "friction_glued|--set platens.friction=0.3 --set platens.interface=glued --set test.max_strain=0.003"
+  "fem_platens|--set platens.type=fem --set platens.refinements=1 --set platens.friction=0.3 --set test.max_strain=0.003"
+)
+mkdir -p "$work"
+[ -f "$work/packing/packing.csv" ] || "$old" pack "${small[@]}" --out "$work/packing" > /dev/null
+strip() { grep -v -E '"(wall_s|setup_s|coupling_update_s|[a-z_]*_wall_s)"' "$1"; }  # wall-clock fields
+status=0
+for c in "${cases[@]}"; do
+  name=${c%%|*}; read -r -a extra <<< "${c#*|}"
+  for which in old new; do
+    bin=$old; [ "$which" = new ] && bin=$new
+    [ "$which" = old ] && [ -f "$work/old/$name/summary.json" ] && continue
+    rm -rf "${work:?}/$which/$name"
+    "$bin" run "${small[@]}" --set specimen.file="$work/packing/packing.csv" "${extra[@]}" --out "$work/$which/$name" > /dev/null 2>&1 \
+      || { echo "$name: $which binary failed"; status=1; }
+  done
+  same=yes
+  for f in history.csv cracks.csv; do cmp -s "$work/old/$name/$f" "$work/new/$name/$f" || same="no ($f)"; done
+  [ "$same" = yes ] && { cmp -s <(strip "$work/old/$name/summary.json") <(strip "$work/new/$name/summary.json") || same="no (summary.json)"; }
+  echo "$name: identical: $same"
+  [ "$same" = yes ] || status=1
+done
+exit $status
