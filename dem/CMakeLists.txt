@@ -1,7 +1,12 @@
+# One file per effect of the catalogue (dem/effects.hpp); a new one needs no line here.
+file(GLOB effect_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/effects/*.cpp)
+
 # The bonded-sphere engine. Depends on Eigen and OpenMP only (no deal.II in the hot path).
 add_library(dem
   src/bonded_specimen.cpp
   src/contact_list.cpp
+  src/effects.cpp
+  ${effect_sources}
   src/intact_bond_kernel.cpp
   src/measurement.cpp
   src/neighbor_search.cpp

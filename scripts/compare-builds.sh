@@ -22,7 +22,19 @@ cases=(
 )
 mkdir -p "$work"
 [ -f "$work/packing/packing.csv" ] || "$old" pack "${small[@]}" --out "$work/packing" > /dev/null
-strip() { grep -v -E '"(wall_s|setup_s|coupling_update_s|[a-z_]*_wall_s)"' "$1"; }  # wall-clock fields
+# summary.json without its wall-clock fields and without the effect catalogue's keys (new keys that
+# an older binary does not write; their defaults switch nothing on).
+strip() {
+  python3 - "$1" <<'PY'
+import json, sys
+def clean(x):
+    if isinstance(x, dict):
+        return {k: clean(v) for k, v in x.items()
+                if k not in ("wall_s", "setup_s", "coupling_update_s", "effects") and not k.endswith("_wall_s")}
+    return [clean(v) for v in x] if isinstance(x, list) else x
+print(json.dumps(clean(json.load(open(sys.argv[1]))), indent=1, sort_keys=True))
+PY
+}
 status=0
 for c in "${cases[@]}"; do
   name=${c%%|*}; read -r -a extra <<< "${c#*|}"

@@ -4,6 +4,7 @@
 #include "dem/output.hpp"
 #include "dem/packing.hpp"
 #include "dem/bonded_specimen.hpp"
+#include "dem/effects.hpp"
 #include "dem/laboratory_test.hpp"
 #include "dem/state_io.hpp"
 #include "coupling/fem_platen.hpp"
@@ -127,7 +128,7 @@ public:
     {
       std::ofstream f(tmp, std::ios::binary);
       dem::StateWriter w(f);
-      w.tag("rockdem checkpoint v3");  // v2: walls carry glue_shear; v3: history rows carry the gauge
+      w.tag("rockdem checkpoint v4");  // v2: walls carry glue_shear; v3: history rows carry the gauge; v4: wall relief, lateral boundary by name
       w.value(fingerprint_);
       w.value(frame_);
       w.value(static_cast<std::uint64_t>(pvd_.entries().size()));
@@ -147,7 +148,7 @@ public:
     if (!fs::exists(file)) return false;
     std::ifstream f(file, std::ios::binary);
     dem::StateReader r(f);
-    r.tag("rockdem checkpoint v3");
+    r.tag("rockdem checkpoint v4");
     std::string fingerprint;
     r.value(fingerprint);
     if (fingerprint != fingerprint_)
@@ -337,6 +338,7 @@ int run(const CommonOptions& o_in) {
       {"increments", r.increments},
       {"unbalanced_increments", r.unbalanced_increments},
       {"platens", platens_json(p, platens)},
+      {"effects", dem::active_effects(p)},
       {"E_GPa", m.platen.E_average * 1e-9},
       {"E_secant_GPa", m.platen.E_secant_50 * 1e-9},
       {"nu", m.platen.nu_average},
@@ -447,6 +449,19 @@ int bench(const CommonOptions& o, const BenchOptions& b) {
   j["runs"] = runs;
   j["packing"] = packing_info;
   write_json(out / "summary.json", j);
+  return 0;
+}
+
+int effects() {
+  std::cout << std::setprecision(10);
+  for (const auto& e : dem::effect_catalogue()) {
+    std::cout << e->name() << "\n  models:    " << e->models() << "\n  signature: " << e->signature()
+              << "\n  test:      " << e->test() << "\n";
+    if (!e->other_keys().empty()) std::cout << "  keys:      " << e->other_keys() << "\n";
+    for (const dem::EffectKey& k : e->keys())
+      std::cout << "  effects." << e->name() << "." << k.name << "  [" << k.lo << ", " << k.hi << "], default "
+                << k.default_value << ": " << k.help << "\n";
+  }
   return 0;
 }
 

@@ -22,5 +22,6 @@ struct BenchOptions {
 };
 int bench(const CommonOptions& o, const BenchOptions& b);
 std::string keys_help();
+int effects();  // the effect catalogue: keys, what each models, its signature and its test
 
 }  // namespace rockdem

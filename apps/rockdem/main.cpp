@@ -3,6 +3,7 @@
 //   rockdem run   [FILE] [--set k=v]... [--out DIR]   run the test the input describes
 //   rockdem run   --resume DIR                       finish a killed run from its checkpoint
 //   rockdem bench [--threads N] [--out DIR]           engine speed on the default specimen
+//   rockdem effects                                  the effect catalogue (dem/effects.hpp)
 #include "commands.hpp"
 
 #include "dem/input.hpp"
@@ -38,6 +39,9 @@ int main(int argc, char** argv) {
   bench->add_option("--steps", b.steps, "timed steps per thread count")->check(CLI::Range(10L, 100000000L));
   bench->add_option("--packing", b.packing, "reuse a saved packing CSV")->check(CLI::ExistingFile);
 
+  CLI::App* effects = app.add_subcommand(
+      "effects", "list the effects the model can switch on: keys, what each models, its signature, its test");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -47,6 +51,7 @@ int main(int argc, char** argv) {
     if (*pack) return rockdem::pack(o);
     if (*run) return rockdem::run(o);
     if (*bench) return rockdem::bench(o, b);
+    if (*effects) return rockdem::effects();
   } catch (const dem::InputError& e) {
     std::cerr << "rockdem: " << e.what() << "\n";
     return 2;

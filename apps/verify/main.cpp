@@ -4,9 +4,7 @@
 // DIR/report.json, DIR/report.md and DIR/report.html (with SVG plots), and exits 1 when a case
 // fails (2 on bad input). --set overrides apply to every case that uses the key; the references
 // follow (e.g. --set contact.ks_kn=0.3 re-runs the suite at another stiffness ratio).
-// Groups: lattice (FCC closed forms), micromechanics (Voigt bound, static estimate, three strain
-// measures), continuum (FEM references and the DEM against them), liao (Eqs 7-8 sweep, fits and
-// inversion), confined (hydrostatic, membrane vs rigid wall), size (Fig. 14a and packing scatter).
+// Groups: verify::case_groups() (suite.hpp), also listed by --help.
 #include "report.hpp"
 #include "suite.hpp"
 
@@ -16,12 +14,19 @@
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
+#include <algorithm>
 #include <iostream>
 #include <set>
 #include <sstream>
 
 int main(int argc, char** argv) {
   CLI::App app{"verify: verification suites of rockdem (Wang & Tonon 2009 bonded-sphere DEM)"};
+  std::string group_names, group_help;
+  for (const verify::CaseGroup& g : verify::case_groups()) {
+    group_names += (group_names.empty() ? "" : ", ") + std::string(g.name);
+    group_help += "\n  " + std::string(g.name) + ": " + g.what;
+  }
+  app.footer("Case groups of --suite elastic, in the order they run:" + group_help);
   std::string suite_name = "elastic", out = "verify-out", only;
   std::vector<std::string> overrides;
   bool quick = false;
@@ -29,7 +34,7 @@ int main(int argc, char** argv) {
   app.add_option("--suite", suite_name, "suite to run")->check(CLI::IsMember({"elastic"}));
   app.add_flag("--quick", quick, "lower fidelity: 2 seeds, a cross instead of the full Liao grid, no size study (CI)");
   app.add_option("--set", overrides, "override an input key: section.key=value (repeatable)");
-  app.add_option("--only", only, "comma-separated groups to run (lattice, micromechanics, continuum, liao, confined, size)");
+  app.add_option("--only", only, "comma-separated groups to run (" + group_names + ")");
   app.add_option("--out,-o", out, "output directory")->capture_default_str();
   app.add_option("--threads", threads, "threads (default: all cores)")->check(CLI::Range(1, 1024));
   CLI11_PARSE(app, argc, argv);
@@ -38,35 +43,32 @@ int main(int argc, char** argv) {
     ctx.p = dem::read_parameters("", overrides);
     ctx.quick = quick;
     if (threads > 0) omp_set_num_threads(threads);
-    const std::vector<std::string> all = {"lattice", "micromechanics", "continuum", "liao", "confined", "size"};
-    std::set<std::string> groups(all.begin(), all.end());
+    std::set<std::string> groups;
+    for (const verify::CaseGroup& g : verify::case_groups()) groups.insert(g.name);
     if (!only.empty()) {
       groups.clear();
       std::stringstream list(only);
       for (std::string g; std::getline(list, g, ',');) {
-        if (std::find(all.begin(), all.end(), g) == all.end())
-          throw dem::InputError("--only: unknown group '" + g + "' (valid: lattice, micromechanics, continuum, liao, confined, size)");
+        const auto& all = verify::case_groups();
+        if (std::none_of(all.begin(), all.end(), [&](const verify::CaseGroup& c) { return g == c.name; }))
+          throw dem::InputError("--only: unknown group '" + g + "' (valid: " + group_names + ")");
         groups.insert(g);
       }
     }
     ctx.deformable_platens = coupling::fem_platens();
     const auto t0 = std::chrono::steady_clock::now();
     verify::Suite suite;
-    auto run = [&](const std::string& g, auto group) {
-      if (!groups.count(g)) return;
-      std::cerr << "== " << g << std::endl;
-      group(suite, ctx);
-    };
-    run("lattice", verify::lattice_cases);
-    if (groups.size() > 1 || !groups.count("lattice")) {
-      std::cerr << "== specimens" << std::endl;
-      verify::specimen_setup(ctx);
+    bool have_specimens = false;
+    for (const verify::CaseGroup& g : verify::case_groups()) {
+      if (!groups.count(g.name)) continue;
+      if (g.needs_specimens && !have_specimens) {
+        std::cerr << "== specimens" << std::endl;
+        verify::specimen_setup(ctx);
+        have_specimens = true;
+      }
+      std::cerr << "== " << g.name << std::endl;
+      g.run(suite, ctx);
     }
-    run("micromechanics", verify::micromechanics_cases);
-    run("continuum", verify::continuum_cases);
-    run("liao", verify::liao_cases);
-    run("confined", verify::confined_cases);
-    run("size", verify::size_cases);
     verify::write_reports(out, suite_name, suite, ctx, verify::since(t0));
     const std::size_t n = suite.cases().size();
     std::cout << n - suite.failed() << " of " << n << " cases pass; wrote " << out << "/report.{json,md,html}" << std::endl;

@@ -79,4 +79,23 @@ void liao_cases(Suite& suite, Context& ctx);
 void confined_cases(Suite& suite, Context& ctx);
 void size_cases(Suite& suite, Context& ctx);
 
+// The case groups in the order they run: the table behind --only, the help text and the order.
+struct CaseGroup {
+  const char* name;
+  void (*run)(Suite&, Context&);
+  bool needs_specimens;  // runs after specimen_setup (the packings and frictionless probes)
+  const char* what;
+};
+inline const std::vector<CaseGroup>& case_groups() {
+  static const std::vector<CaseGroup> groups = {
+      {"lattice", lattice_cases, false, "FCC closed forms"},
+      {"micromechanics", micromechanics_cases, true, "Voigt bound, static estimate, three strain measures"},
+      {"continuum", continuum_cases, true, "FEM references and the DEM against them"},
+      {"liao", liao_cases, true, "Eqs 7-8 sweep, fits and inversion"},
+      {"confined", confined_cases, true, "hydrostatic, membrane vs rigid wall"},
+      {"size", size_cases, true, "Fig. 14a and packing scatter"},
+  };
+  return groups;
+}
+
 }  // namespace verify

@@ -1,11 +1,12 @@
 #include "dem/input.hpp"
 
+#include "dem/effects.hpp"
+
 #include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <fstream>
-#include <limits>
 #include <functional>
 #include <map>
 #include <sstream>
@@ -82,7 +83,7 @@ Key int_key(const std::string& key, long lo, long hi, F field, const std::string
 
 template <class E, class F>
 Key choice_key(const std::string& key, std::vector<std::pair<std::string, E>> choices, F field,
-               const std::string& help, std::vector<std::string> not_yet = {}) {
+               const std::string& help) {
   Key k;
   std::string range, def;
   const Parameters defaults;
@@ -94,8 +95,6 @@ Key choice_key(const std::string& key, std::vector<std::pair<std::string, E>> ch
   k.set = [=](Parameters& p, const YAML::Node& n, const std::string& raw) {
     if (!n.IsScalar()) bad(key, raw, "expected one of " + range);
     const std::string v = n.as<std::string>();
-    for (const std::string& later : not_yet)
-      if (v == later) bad(key, raw, "not available yet in this version (valid now: " + range + ")");
     for (const auto& [name, value] : choices)
       if (v == name) {
         field(p) = value;
@@ -111,9 +110,27 @@ Key choice_key(const std::string& key, std::vector<std::pair<std::string, E>> ch
   return k;
 }
 
+// An effect's key: stored in Parameters::effects under "effect.key", in SI.
+Key effect_key(const std::string& effect, const EffectKey& e) {
+  Key k;
+  const std::string key = "effects." + effect + "." + e.name, slot = effect + "." + e.name;
+  const std::string range = "[" + fmt(e.lo) + ", " + fmt(e.hi) + "]";
+  k.d = {key, e.integer ? "integer" : "real", range, fmt(e.default_value), e.help};
+  k.set = [=](Parameters& p, const YAML::Node& n, const std::string& raw) {
+    const double v = as_real(key, n, raw);
+    if (e.integer && v != std::floor(v)) bad(key, raw, "expected an integer");
+    if (v < e.lo || v > e.hi) bad(key, raw, "out of range, valid " + range);
+    p.effects[slot] = v * e.to_si;
+  };
+  k.get = [=](const Parameters& p) {
+    const auto it = p.effects.find(slot);
+    return nlohmann::json(it != p.effects.end() ? it->second / e.to_si : e.default_value);
+  };
+  return k;
+}
+
 const std::vector<Key>& keys() {
   static const std::vector<Key> all = [] {
-    const double inf = std::numeric_limits<double>::infinity();
     std::vector<Key> k;
     // specimen
     k.push_back(choice_key<PackingKind>("specimen.packing", {{"random", PackingKind::random}, {"fcc", PackingKind::fcc}},
@@ -256,7 +273,9 @@ const std::vector<Key>& keys() {
         "steps between history.csv rows"));
     k.push_back(int_key("output.checkpoint_interval_steps", 0, 2000000000L, [](Parameters& p) -> std::int64_t& { return p.output.checkpoint_interval; },
         "steps between checkpoints (DIR/checkpoint.bin, for --resume DIR; 0 = none)"));
-    (void)inf;
+    // effects (dem/effects.hpp): each effect declares its own keys
+    for (const auto& effect : effect_catalogue())
+      for (const EffectKey& e : effect->keys()) k.push_back(effect_key(effect->name(), e));
     return k;
   }();
   return all;
@@ -282,7 +301,7 @@ void apply(Parameters& p, const std::string& name, const YAML::Node& value, cons
     const std::string known = known_keys_in(section);
     if (known.empty())
       throw InputError("unknown input section '" + section +
-                       "' (valid: specimen, contact, integration, test, platens, output)");
+                       "' (valid: specimen, contact, integration, test, platens, output, effects)");
     throw InputError("unknown input key '" + name + "' (valid in " + section + ": " + known + ")");
   }
   k->set(p, value, raw);
@@ -336,6 +355,7 @@ Parameters read_parameters(const std::string& path, const std::vector<std::strin
     throw InputError("input key 'platens.diameter_mm' = '" + std::to_string(p.platens.diameter * 1e3) +
                      "': a platen must be at least as wide as the specimen (specimen.diameter_mm = " +
                      std::to_string(p.specimen.diameter * 1e3) + "), or 0 for the same");
+  if (const std::string why = invalid_effects(p); !why.empty()) throw InputError(why);
   if (!p.platens.mesh_file.empty() && !std::ifstream(p.platens.mesh_file))
     throw InputError("input key 'platens.mesh_file' = '" + p.platens.mesh_file +
                      "': the file cannot be opened (valid: a Gmsh .msh of a platen, e.g. meshes/platen_d16_t10.msh)");

@@ -1,5 +1,7 @@
 #include "dem/laboratory_test.hpp"
 
+#include "dem/effects.hpp"
+
 
 #include <algorithm>
 #include <chrono>
@@ -73,6 +75,7 @@ LaboratoryTest::LaboratoryTest(Simulation& sim, const Parameters& p, const Defor
   target_pressure_ = confined ? p.test.confining_pressure : 0.0;
   platens_ = add_platens(sim, p, r_mean, deformable);
   lateral_ = make_lateral_boundary(sim, p, platens_.top, platens_.bottom, r_mean);
+  effects_on_test_setup(p, sim, platens_);  // dem/effects.hpp: stage "test_setup"
   sim.update_time_step();
   TestResult& r = result_;
   r.n_particles = s.size();

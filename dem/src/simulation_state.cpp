@@ -41,6 +41,7 @@ void wall_io(IO& io, W& w) {
   io.value(w.ks_kn);
   io.values(w.surface_offset);
   io.values(w.surface_rate);
+  io.values(w.relief);
   io.value(w.record_forces);
   io.values(w.force_from_particle);
   io.values(w.contact_point);

@@ -58,6 +58,7 @@ void Wall::apply(Particles& s, double dt) {
     Vec3 n;
     double h = gap(s.position[i], n);
     if (deformable) h -= surface_offset[i].dot(n);
+    if (!relief.empty()) h += relief[i];
     const double r = s.radius[i];
     const bool glued = glue_distance[i] > 0.0;
     Vec3& us = shear_displacement[i];

@@ -1,5 +1,5 @@
 // Input files: YAML (JSON parses too), sections specimen / contact / integration / test / platens /
-// output, every key with its unit in its name, converted to the SI fields of dem::Parameters.
+// output / effects (each effect's keys declared by the effect, dem/effects.hpp), every key with its unit in its name, converted to the SI fields of dem::Parameters.
 // Unknown keys, wrong types and out-of-range values throw InputError naming the key, the value and
 // the valid range. `--set section.key=value` overrides are applied on top of the file.
 #pragma once

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <string>
 
 namespace dem {
@@ -103,6 +104,10 @@ struct OutputParameters {
   std::int64_t checkpoint_interval = 20000;  // steps between checkpoints of `rockdem run` (0 = none)
 };
 
+// The effects of the catalogue (dem/effects.hpp), by "effect.key" (the input key without its
+// "effects." section), in SI; a key that is absent takes its effect's default, which is off.
+using EffectValues = std::map<std::string, double>;
+
 struct Parameters {
   SpecimenParameters specimen;
   ContactParameters contact;
@@ -110,6 +115,7 @@ struct Parameters {
   TestParameters test;
   PlatenParameters platens;
   OutputParameters output;
+  EffectValues effects;
 };
 
 }  // namespace dem

@@ -4,7 +4,7 @@
 //      depend on the number of threads)
 //   -> walls -> external force hooks (membrane, servo, ...) -> leapfrog integration with optional
 //      local damping -> failure log -> Verlet-list refresh when some sphere moved half a skin.
-// Loading protocols (dem/uniaxial_test.hpp, ...) drive it through walls, hooks and step().
+// Laboratory protocols (dem/laboratory_test.hpp) drive it through walls, hooks and step().
 #pragma once
 
 #include "dem/contact_list.hpp"
@@ -103,7 +103,6 @@ public:
 
   // Rebuilds the Verlet list, wall candidates and sphere-contact adjacency now.
   void refresh_neighbours();
-  double verlet_skin() const { return skin_; }
 
 
   // Checkpoints: everything a step reads (particles, contacts with their history, walls, Verlet

@@ -30,6 +30,9 @@ struct Wall {
   // between coupling updates; empty for a rigid wall. With record_forces, the force each sphere
   // exerts on the wall and its contact point are kept for the coupling.
   std::vector<Vec3> surface_offset, surface_rate;
+  // A non-flat face in contact (dem/src/effects/end_non_flatness.cpp): under sphere i the surface
+  // lies relief[i] (m) further from the specimen than the plane; empty: flat. Fixed for a test.
+  std::vector<double> relief;
   bool record_forces = false;
   std::vector<Vec3> force_from_particle;   // N, on the wall, by particle (zero when not touching)
   std::vector<Vec3> contact_point;         // m, on the (displaced) surface

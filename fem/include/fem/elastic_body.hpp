@@ -5,7 +5,7 @@
 //   solve()           UMFPACK: the matrix is factored once and every later right-hand side (the
 //                     platen's surface compliance, issue 4) is a back-substitution;
 //   output_results()  .vtu with the displacement and the stress tensor for ParaView.
-// Used for the steel platens (fem/platen.hpp) and for the continuum reference solutions of the
+// Used for the steel platens (coupling/fem_platen.hpp) and for the continuum reference solutions of the
 // specimen (verification). SI units throughout: m, Pa, N.
 #pragma once
 
@@ -91,7 +91,6 @@ public:
   const dealii::DoFHandler<3>& dof_handler() const { return dof_handler_; }
   const dealii::MappingQ<3>& mapping() const { return mapping_; }
   const dealii::FESystem<3>& fe() const { return fe_; }
-  const dealii::AffineConstraints<double>& constraints() const { return constraints_; }
   const dealii::Vector<double>& solution() const { return solution_; }
   const dealii::Vector<double>& system_rhs() const { return system_rhs_; }
   const ElasticMaterial& material() const { return material_; }

@@ -1,0 +1,207 @@
+// The effect catalogue (dem/effects.hpp): each effect off by default, its keys checked by the input,
+// and its laboratory signature against a number on the small specimen.
+#include "small_specimen.hpp"
+
+#include "dem/bonded_specimen.hpp"
+#include "dem/effects.hpp"
+#include "dem/input.hpp"
+#include "dem/laboratory_test.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace dem;
+
+namespace {
+
+const Particles& packing() { return test_support::small_packing(); }
+
+// Least-squares slope of the mean platen stress against `strain` (the ram/platen strain or the
+// internal gauge) over the axial rows with stress in [lo, hi] Pa, on the first rise.
+double modulus_between(const TestResult& r, double lo, double hi, bool gauge) {
+  std::vector<double> e, s;
+  for (const HistoryRow& row : r.history) {
+    if (row.stage != 1) continue;
+    const double stress = 0.5 * (row.stress_top + row.stress_bottom) - row.confining_pressure;
+    if (stress > hi) break;
+    if (stress >= lo) {
+      e.push_back(gauge ? row.gauge_axial_strain : row.axial_strain);
+      s.push_back(stress);
+    }
+  }
+  return least_squares_slope(e, s);
+}
+
+// The ram (platen) strain, or the internal gauge's, at which the mean platen stress first reaches
+// `level` (Pa), interpolated between history rows.
+double strain_at(const TestResult& r, double level, bool gauge = false) {
+  double s_prev = 0.0, e_prev = 0.0;
+  for (const HistoryRow& row : r.history) {
+    if (row.stage != 1) continue;
+    const double stress = 0.5 * (row.stress_top + row.stress_bottom);
+    const double e = gauge ? row.gauge_axial_strain : row.axial_strain;
+    if (stress >= level) return e_prev + (e - e_prev) * (level - s_prev) / (stress - s_prev);
+    s_prev = stress;
+    e_prev = e;
+  }
+  return std::nan("");
+}
+
+TestResult uniaxial(Parameters p, double max_strain) {
+  p.test.type = TestKind::uniaxial;
+  p.test.max_strain = max_strain;
+  auto sim = make_bonded_simulation(packing(), p);
+  return run_laboratory_test(*sim, p);
+}
+
+}  // namespace
+
+TEST(Effects, DefaultsSwitchNoEffectOnAndTheInputChecksTheirKeys) {
+  const Parameters defaults = read_parameters("");
+  EXPECT_TRUE(active_effects(defaults).empty());
+  EXPECT_GE(effect_catalogue().size(), 4u);
+  const Parameters on = read_parameters("", {"effects.microcracks.fraction=0.2", "effects.bond_strength.weibull_modulus=5"});
+  EXPECT_EQ(active_effects(on), (std::vector<std::string>{"bond_strength", "microcracks"}));
+  EXPECT_DOUBLE_EQ(on.effects.at("microcracks.fraction"), 0.2);
+  try {
+    read_parameters("", {"effects.microcracks.fraction=1.5"});
+    FAIL() << "a fraction above 1 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("valid [0, 1]"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(read_parameters("", {"effects.microcracks.bogus=1"}), InputError);
+  EXPECT_THROW(read_parameters("", {"effects.bond_strength.seed=1.5"}), InputError);
+  EXPECT_THROW(read_parameters("", {"effects.machine_compliance.stiffness_N_per_m=1e8",
+                                    "effects.machine_compliance.column_length_mm=100"}),
+               InputError);
+  EXPECT_THROW(read_parameters("", {"effects.machine_compliance.stiffness_N_per_m=1e8", "platens.type=fem"}), InputError);
+}
+
+// Weibull modulus m = 3, unit mean: the drawn factors w = T_k / (T A_c) have mean 1 and coefficient
+// of variation sqrt(Gamma(1 + 2/m) / Gamma(1 + 1/m)^2 - 1) = 0.3634, within the sampling error of
+// ~1500 bonds (3 standard errors); c A_c carries the same factor; the draw repeats with its seed.
+TEST(Effects, BondStrengthFactorsFollowTheirWeibullLaw) {
+  Parameters p = test_support::small_specimen();
+  p.effects["bond_strength.weibull_modulus"] = 3.0;
+  auto sim = make_bonded_simulation(packing(), p);
+  const ContactList& c = sim->contacts();
+  const Particles& s = sim->particles();
+  double sum = 0.0, sum2 = 0.0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    if (c.state[k] != BondState::bonded) continue;
+    const double area = contact_area(s.radius[c.a[k]], s.radius[c.b[k]]);
+    const double w = c.tensile_force_limit[k] / (p.contact.tensile_strength * area);
+    EXPECT_NEAR(c.cohesion_force[k] / (p.contact.cohesion * area), w, 1e-12);
+    sum += w;
+    sum2 += w * w;
+    ++n;
+  }
+  ASSERT_GT(n, 1000u);
+  const double mean = sum / n, cv = std::sqrt(sum2 / n - mean * mean) / mean;
+  const double cv_law = std::sqrt(std::tgamma(1.0 + 2.0 / 3.0) / std::pow(std::tgamma(1.0 + 1.0 / 3.0), 2) - 1.0);
+  EXPECT_NEAR(cv_law, 0.3634, 1e-3);
+  EXPECT_NEAR(mean, 1.0, 3.0 * cv_law / std::sqrt(static_cast<double>(n)));
+  EXPECT_NEAR(cv, cv_law, 3.0 * cv_law / std::sqrt(2.0 * n));  // standard error of a standard deviation
+  auto again = make_bonded_simulation(packing(), p);
+  EXPECT_EQ(again->contacts().tensile_force_limit, c.tensile_force_limit);
+  // Off: the bonds are those of the base model, bit for bit.
+  auto base = make_bonded_simulation(packing(), test_support::small_specimen());
+  p.effects["bond_strength.weibull_modulus"] = 0.0;
+  auto off = make_bonded_simulation(packing(), p);
+  EXPECT_EQ(off->contacts().tensile_force_limit, base->contacts().tensile_force_limit);
+}
+
+// A series spring k between ram and platen: from 10 to 30 MPa the ram strain grows by the
+// specimen's own strain increment plus the spring's, 20 MPa A / (k H0) (k = 1e8 N/m, about twice
+// as compliant as the specimen), so the ram secant modulus over the window is the series
+// combination 1 / (1 / E + A / (k H0)) of the base run's, within 2%; the internal gauge, which
+// sees the specimen alone, within 2% of the base run's.
+TEST(Effects, MachineComplianceGivesTheSeriesModulusAndLeavesTheSpecimenUnchanged) {
+  const Parameters base_p = test_support::small_specimen();
+  Parameters p = base_p;
+  const double k = 1e8;
+  p.effects["machine_compliance.stiffness_N_per_m"] = k;
+  const TestResult base = uniaxial(base_p, 2e-3), soft = uniaxial(p, 3e-3);
+  const double E = 20e6 / (strain_at(base, 30e6) - strain_at(base, 10e6));
+  const double series = 1.0 / (1.0 / E + soft.area0 / (k * soft.height0));
+  EXPECT_LT(series, 0.6 * E);  // the spring matters
+  const double apparent = 20e6 / (strain_at(soft, 30e6) - strain_at(soft, 10e6));
+  EXPECT_NEAR(apparent, series, 0.02 * series);
+  const double gauge = modulus_between(base, 10e6, 30e6, true);
+  EXPECT_NEAR(modulus_between(soft, 10e6, 30e6, true), gauge, 0.02 * gauge);
+  // A loading column of the specimen's section: k = E_col A / L.
+  Parameters column = base_p;
+  column.effects["machine_compliance.column_length_mm"] = 200e9 * soft.area0 / k;  // SI (m): the same k
+  column.effects["machine_compliance.column_E_GPa"] = 200e9;
+  const TestResult c = uniaxial(column, 3e-3);
+  EXPECT_NEAR(20e6 / (strain_at(c, 30e6) - strain_at(c, 10e6)), apparent, 1e-3 * series);
+}
+
+// m = 3: the weak bonds break first, so the crack-initiation stress (0.5% of the bonds broken)
+// falls well below the uniform specimen's (19 against 39 MPa on the 400-sphere specimen of
+// scripts/compare-builds.sh); the elastic gauge modulus, set by the springs, stays within 3%.
+TEST(Effects, BondStrengthHeterogeneityStartsCrackingEarlier) {
+  const Parameters base_p = test_support::small_specimen();
+  Parameters p = base_p;
+  p.effects["bond_strength.weibull_modulus"] = 3.0;
+  const TestResult base = uniaxial(base_p, 1.5e-3), weak = uniaxial(p, 1.5e-3);
+  ASSERT_GT(base.crack_initiation_stress, 0.0);
+  ASSERT_GT(weak.crack_initiation_stress, 0.0);
+  EXPECT_LT(weak.crack_initiation_stress, 0.75 * base.crack_initiation_stress);
+  const double E = modulus_between(base, 5e6, 15e6, true);
+  EXPECT_NEAR(modulus_between(weak, 5e6, 15e6, true), E, 0.03 * E);
+}
+
+// 30% of the bonds open by up to 1e-4 of their length: unconfined, the gauge modulus at 1-5 MPa
+// is well below the intact one (0.82 of it on the 400-sphere specimen) and rises with stress as
+// the gaps close, faster than the intact specimen's (a concave toe); after 20 MPa of confinement
+// the gaps are closed and the modulus at 1-5 MPa of deviator is the intact one within 7% (0.96).
+TEST(Effects, MicrocracksGiveAConcaveToeThatConfinementCloses) {
+  const Parameters base_p = test_support::small_specimen();
+  Parameters p = base_p;
+  p.effects["microcracks.fraction"] = 0.3;
+  p.effects["microcracks.max_gap_strain"] = 1e-4;
+  const TestResult intact = uniaxial(base_p, 2e-3), cracked = uniaxial(p, 2e-3);
+  EXPECT_LT(cracked.n_bonds_initial, 0.75 * intact.n_bonds_initial);
+  const double e_intact = modulus_between(intact, 1e6, 5e6, true), e_cracked = modulus_between(cracked, 1e6, 5e6, true);
+  const double unconfined_ratio = e_cracked / e_intact;
+  EXPECT_LT(unconfined_ratio, 0.9);
+  const double toe_intact = modulus_between(intact, 5e6, 15e6, true) / e_intact;
+  const double toe_cracked = modulus_between(cracked, 5e6, 15e6, true) / e_cracked;
+  EXPECT_GT(toe_cracked, toe_intact + 0.04);
+  auto triaxial = [](Parameters q) {
+    q.test.type = TestKind::triaxial;
+    q.test.confining_pressure = 20e6;
+    q.test.max_strain = 3e-4;
+    auto sim = make_bonded_simulation(packing(), q);
+    return run_laboratory_test(*sim, q);
+  };
+  const TestResult t_intact = triaxial(base_p), t_cracked = triaxial(p);
+  const double confined_ratio = modulus_between(t_cracked, 1e6, 5e6, true) / modulus_between(t_intact, 1e6, 5e6, true);
+  EXPECT_GT(confined_ratio, 0.93);
+  EXPECT_GT(confined_ratio, unconfined_ratio + 0.06);
+}
+
+// A tilted end face: the platen takes load progressively, so at a given stress (20 MPa) the platen
+// strain lags the flat specimen's by about the tilt over the height (0.86 t / H on the 300-sphere
+// specimen), in proportion to the tilt (5 and 10 um: ratio 2.02), while the internal gauge's
+// strain moves by a small fraction of that (< 7%). (The tilt also lowers the peak, 84 -> 68 MPa
+// at 10 um: the load is carried first by one side.)
+TEST(Effects, EndNonFlatnessGivesAPlatenSeatingToeThatTheGaugeDoesNotSee) {
+  const Parameters base_p = test_support::small_specimen();
+  auto run = [&](double tilt) {
+    Parameters p = base_p;
+    p.effects["end_non_flatness.tilt_um"] = tilt;
+    return uniaxial(p, 3e-3);
+  };
+  const TestResult flat = run(0.0), t5 = run(5e-6), t10 = run(10e-6);
+  const double h = flat.height0, level = 20e6;
+  const double d5 = strain_at(t5, level) - strain_at(flat, level);
+  const double d10 = strain_at(t10, level) - strain_at(flat, level);
+  EXPECT_GT(d5, 0.5 * 5e-6 / h);
+  EXPECT_LT(d5, 1.2 * 5e-6 / h);
+  EXPECT_NEAR(d10 / d5, 2.0, 0.3);
+  EXPECT_LT(std::abs(strain_at(t10, level, true) - strain_at(flat, level, true)), 0.15 * d10);
+}
