@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace dem;
@@ -204,4 +205,33 @@ TEST(Effects, EndNonFlatnessGivesAPlatenSeatingToeThatTheGaugeDoesNotSee) {
   EXPECT_LT(d5, 1.2 * 5e-6 / h);
   EXPECT_NEAR(d10 / d5, 2.0, 0.3);
   EXPECT_LT(std::abs(strain_at(t10, level, true) - strain_at(flat, level, true)), 0.15 * d10);
+}
+
+// The random relief: each end face spans exactly [0, random_um] over its spheres (peak-to-valley as
+// the input says), the two ends differ, the same seed repeats it, and a tilt adds t (1 + x / R) / 2.
+TEST(Effects, EndNonFlatnessReliefSpansItsAmplitude) {
+  Parameters p = test_support::small_specimen();
+  p.effects["end_non_flatness.random_um"] = 10e-6;
+  auto relief_of = [&](const Parameters& q) {
+    auto sim = make_bonded_simulation(packing(), q);
+    LaboratoryTest test(*sim, q);
+    std::vector<std::vector<double>> r;
+    for (const Wall& w : test.simulation().walls()) r.push_back(w.relief);
+    return r;
+  };
+  const auto r = relief_of(p);
+  ASSERT_EQ(r.size(), 2u);  // the two platens (uniaxial: no lateral wall)
+  for (const auto& face : r) {
+    ASSERT_EQ(face.size(), packing().size());
+    EXPECT_DOUBLE_EQ(*std::min_element(face.begin(), face.end()), 0.0);
+    EXPECT_NEAR(*std::max_element(face.begin(), face.end()), 10e-6, 1e-18);
+  }
+  EXPECT_NE(r[0], r[1]);
+  EXPECT_EQ(relief_of(p), r);
+  Parameters tilt = test_support::small_specimen();
+  tilt.effects["end_non_flatness.tilt_um"] = 4e-6;
+  const auto t = relief_of(tilt);
+  const double radius = 0.5 * tilt.specimen.diameter;
+  for (std::size_t i = 0; i < packing().size(); ++i)
+    EXPECT_NEAR(t[0][i], 4e-6 * 0.5 * (1.0 + packing().position[i].x() / radius), 1e-18);
 }
