@@ -57,7 +57,7 @@ public:
     return "the load frame's compliance: a spring in series between the displaced ram and the platen";
   }
   std::string signature() const override {
-    return "ram-strain E = series combination 1 / (1 / E + A / (k H0)); gauge E and the peak stress unchanged";
+    return "ram-strain E = series combination 1 / (1 / E + A / (k H0)); gauge E unchanged";
   }
   std::string test() const override { return "tests/test_effects.cpp: Effects.MachineCompliance*"; }
   bool active(const EffectSettings& s) const override {
