@@ -15,8 +15,8 @@ public:
   }
   std::string models() const override { return "restraint of the specimen ends by the platens (friction, glue, steel platens)"; }
   std::string signature() const override {
-    return "a higher unconfined strength (109 -> 133 MPa at mu 0.3), apparent E and nu changed by end-zone damage; "
-           "steel platens lower the ram E by their series compliance";
+    return "a higher unconfined strength (109 -> 129 MPa at mu 0.3), apparent E and nu changed by end-zone damage; "
+           "steel platens lower the ram E by their series compliance (88 -> 68 GPa), the gauge E unchanged";
   }
   std::string test() const override {
     return "tests/test_laboratory.cpp, tests/test_fem_platen.cpp; verification/boundary_conditions/bc_study.py";
