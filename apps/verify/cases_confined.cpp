@@ -30,7 +30,7 @@ void confined_cases(Suite& suite, Context& ctx) {
   auto t0 = std::chrono::steady_clock::now();
   dem::Parameters q = ctx.p;
   q.test.lateral_boundary = dem::LateralBoundaryKind::membrane;
-  const verification::ConfinedResult m = verification::confined_compression(sp.packing, q, p);
+  const verification::ConfinedResult m = verification::confined_compression(sp.packing, q, p, ctx.deformable_platens);
   const double t_m = since(t0);
   std::cerr << "  membrane, 5 -> 10 MPa: volumetric strain " << m.volumetric_strain << " (interior fit "
             << m.volumetric_strain_fit << "), K " << m.bulk_modulus * 1e-9 << " GPa, " << m.steps << " steps"
@@ -40,7 +40,7 @@ void confined_cases(Suite& suite, Context& ctx) {
              m.volumetric_strain_fit, tol_K}, t_m);
   t0 = std::chrono::steady_clock::now();
   q.test.lateral_boundary = dem::LateralBoundaryKind::servo_wall;
-  const verification::ConfinedResult w = verification::confined_compression(sp.packing, q, p);
+  const verification::ConfinedResult w = verification::confined_compression(sp.packing, q, p, ctx.deformable_platens);
   std::cerr << "  servo wall, 5 -> 10 MPa: volumetric strain " << w.volumetric_strain << " (interior fit "
             << w.volumetric_strain_fit << "), K " << w.bulk_modulus * 1e-9 << " GPa, " << w.steps << " steps"
             << (w.balanced ? "" : ", NOT balanced") << std::endl;

@@ -29,7 +29,7 @@ void liao_cases(Suite& suite, Context& ctx) {
     dem::Parameters p = ctx.p;
     p.contact.E_c = E_c;
     p.contact.ks_kn = alpha;
-    const verification::ElasticProbeResult r = verification::elastic_compression(sp.packing, p);
+    const verification::ElasticProbeResult r = verification::elastic_compression(sp.packing, p, ctx.deformable_platens);
     points.push_back({E_c, alpha, r.platen.E, r.platen.nu});
     std::cerr << "  liao sweep: E_c " << E_c * 1e-9 << " GPa, K_s/K_n " << alpha << ": E " << r.platen.E * 1e-9
               << " GPa, nu " << r.platen.nu << " (" << r.wall_s << " s)" << std::endl;
@@ -129,7 +129,7 @@ void liao_cases(Suite& suite, Context& ctx) {
   dem::Parameters pi = ctx.p;
   pi.contact.E_c = inv.E_c;
   pi.contact.ks_kn = inv.ks_kn;
-  const verification::ElasticProbeResult check = verification::elastic_compression(sp.packing, pi);
+  const verification::ElasticProbeResult check = verification::elastic_compression(sp.packing, pi, ctx.deformable_platens);
   const double E_check = check.platen.E, nu_check = check.platen.nu;
   std::cerr << "  liao inversion: " << how << std::endl;
   suite.add({"liao_inversion_E", "DEM E (Pa) at the inverted micro parameters", E_target, how, E_check, 0.03}, since(t1));

@@ -58,7 +58,7 @@ void size_cases(Suite& suite, Context& ctx) {
     const auto t0 = std::chrono::steady_clock::now();
     const dem::Particles& packing = packings[size];
     const bool reuse = radius_factor[size] == 1.0 && porosity == ctx.p.specimen.porosity;
-    probes.push_back(reuse ? ctx.specimens.front().frictionless : verification::elastic_compression(packing, ctx.p));
+    probes.push_back(reuse ? ctx.specimens.front().frictionless : verification::elastic_compression(packing, ctx.p, ctx.deformable_platens));
     double mean_r = 0.0;
     for (const double x : packing.radius) mean_r += x / static_cast<double>(packing.size());
     mean_radius.push_back(mean_r);

@@ -82,7 +82,7 @@ void specimen_setup(Context& ctx) {
     p.specimen.seed = s.seed;
     s.packing = dem::make_specimen(p);
     s.fabric = verification::bond_fabric(s.packing, p);
-    s.frictionless = verification::elastic_compression(s.packing, p);
+    s.frictionless = verification::elastic_compression(s.packing, p, ctx.deformable_platens);
     std::cerr << "  specimen seed " << s.seed << ": frictionless rigid platens E " << std::setprecision(4)
               << s.frictionless.platen.E * 1e-9 << " GPa, nu " << s.frictionless.platen.nu << " ("
               << std::setprecision(3) << since(t0) << " s: packing and probe, " << s.frictionless.loading_steps
