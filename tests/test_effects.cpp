@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 using namespace dem;
 
@@ -112,6 +113,39 @@ TEST(Effects, BondStrengthFactorsFollowTheirWeibullLaw) {
   p.effects["bond_strength.weibull_modulus"] = 0.0;
   auto off = make_bonded_simulation(packing(), p);
   EXPECT_EQ(off->contacts().tensile_force_limit, base->contacts().tensile_force_limit);
+}
+
+// Log-normal, unit mean, CV v = 0.4: ln w has mean -sigma^2 / 2 and standard deviation sigma,
+// sigma^2 = ln(1 + v^2), and w has mean 1 and CV 0.4, each within 3 standard errors of ~1500
+// bonds; giving both laws at once is refused.
+TEST(Effects, BondStrengthFactorsFollowTheirLogNormalLaw) {
+  Parameters p = test_support::small_specimen();
+  p.effects["bond_strength.lognormal_cv"] = 0.4;
+  auto sim = make_bonded_simulation(packing(), p);
+  const ContactList& c = sim->contacts();
+  const Particles& s = sim->particles();
+  double sum = 0.0, sum2 = 0.0, lsum = 0.0, lsum2 = 0.0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    if (c.state[k] != BondState::bonded) continue;
+    const double w = c.tensile_force_limit[k] / (p.contact.tensile_strength * contact_area(s.radius[c.a[k]], s.radius[c.b[k]]));
+    sum += w;
+    sum2 += w * w;
+    lsum += std::log(w);
+    lsum2 += std::log(w) * std::log(w);
+    ++n;
+  }
+  ASSERT_GT(n, 1000u);
+  const double sigma = std::sqrt(std::log(1.0 + 0.16));
+  const double mean = sum / n, cv = std::sqrt(sum2 / n - mean * mean) / mean;
+  const double lmean = lsum / n, lsd = std::sqrt(lsum2 / n - lmean * lmean);
+  const double se = 1.0 / std::sqrt(static_cast<double>(n));
+  EXPECT_NEAR(lmean, -0.5 * sigma * sigma, 3.0 * sigma * se);
+  EXPECT_NEAR(lsd, sigma, 3.0 * sigma * se / std::sqrt(2.0));
+  EXPECT_NEAR(mean, 1.0, 3.0 * 0.4 * se);
+  EXPECT_NEAR(cv, 0.4, 0.05);  // the CV of a skewed law converges slowly; ln w above is the sharp check
+  EXPECT_THROW(read_parameters("", {"effects.bond_strength.lognormal_cv=0.4", "effects.bond_strength.weibull_modulus=3"}),
+               InputError);
 }
 
 // A series spring k between ram and platen: from 10 to 30 MPa the ram strain grows by the
@@ -234,4 +268,107 @@ TEST(Effects, EndNonFlatnessReliefSpansItsAmplitude) {
   const double radius = 0.5 * tilt.specimen.diameter;
   for (std::size_t i = 0; i < packing().size(); ++i)
     EXPECT_NEAR(t[0][i], 4e-6 * 0.5 * (1.0 + packing().position[i].x() / radius), 1e-18);
+}
+
+namespace {
+
+// Two bonded spheres of radius r at 2 r along x, both kinematic, with the effects of `settings`.
+std::unique_ptr<Simulation> bonded_pair(const Parameters& p, double r) {
+  Particles s;
+  s.resize(2);
+  s.position[1] = Vec3(2.0 * r, 0.0, 0.0);
+  s.radius = {r, r};
+  s.set_masses(2650, 1);
+  s.prescribed = {1, 1};
+  auto sim = make_bonded_simulation(std::move(s), p);
+  sim->set_time_step(1e-8);
+  return sim;
+}
+
+// Spins sphere 1 at `omega` (rad/s) for n steps with sphere 0 held, then evaluates at rest.
+void spin(Simulation& sim, const Vec3& omega, int n) {
+  sim.particles().angular_velocity[1] = omega;
+  sim.run(n);
+  sim.particles().angular_velocity[1].setZero();
+  sim.step();
+}
+
+Parameters bond_moment_parameters(double beta_b, double beta_t, double contribution) {
+  Parameters p = read_parameters("", {"effects.bond_moments.bending_stiffness_factor=" + std::to_string(beta_b),
+                                      "effects.bond_moments.twisting_stiffness_factor=" + std::to_string(beta_t),
+                                      "effects.bond_moments.moment_contribution=" + std::to_string(contribution)});
+  p.integration.local_damping = 0.0;
+  return p;
+}
+
+}  // namespace
+
+// Closed forms for two spheres of radius R, D_eq = 2R, held apart at D_eq (F_n = 0): a twist theta
+// of B about the normal gives the moment -k_t theta on B and +k_t theta on A, no force; a rotation
+// theta about an axis on the contact plane gives -(k_b + K_s R^2) theta on B (the bending spring
+// plus the shear spring at the lever arm R), (k_b - K_s R^2) theta on A and the shear force
+// K_s R theta; k_b = beta_b K_n D_eq^2 / 16, k_t = beta_t K_s D_eq^2 / 8.
+TEST(Effects, BondMomentsFollowTheTwoSphereMomentRotationClosedForm) {
+  const double r = 0.7e-3, beta_b = 1.5, beta_t = 0.8;
+  const Parameters p = bond_moment_parameters(beta_b, beta_t, 1.0);
+  const double d = 2.0 * r, kn = pi * p.contact.E_c * d / 4.0, ks = p.contact.ks_kn * kn;
+  const double kb = beta_b * kn * d * d / 16.0, kt = beta_t * ks * d * d / 8.0;
+  const double theta = 2e-4;  // rad, well inside the elastic range
+  {
+    auto sim = bonded_pair(p, r);
+    spin(*sim, Vec3(theta / (1000 * 1e-8), 0, 0), 1000);
+    const Particles& s = sim->particles();
+    EXPECT_NEAR(s.torque[1].x(), -kt * theta, 1e-9 * kt * theta);
+    EXPECT_NEAR(s.torque[0].x(), kt * theta, 1e-9 * kt * theta);
+    EXPECT_LT(s.torque[1].tail<2>().norm(), 1e-9 * kt * theta);
+    EXPECT_LT(s.force[1].norm(), 1e-6 * ks * r * theta);
+    EXPECT_NEAR(sim->energy().bond_moment_spring, 0.5 * kt * theta * theta, 1e-8 * kt * theta * theta);
+  }
+  {
+    auto sim = bonded_pair(p, r);
+    spin(*sim, Vec3(0, 0, theta / (1000 * 1e-8)), 1000);
+    const Particles& s = sim->particles();
+    EXPECT_NEAR(s.torque[1].z(), -(kb + ks * r * r) * theta, 1e-9 * kb * theta);
+    EXPECT_NEAR(s.torque[0].z(), (kb - ks * r * r) * theta, 1e-9 * kb * theta);
+    EXPECT_NEAR(s.force[1].y(), ks * r * theta, 1e-9 * ks * r * theta);
+    EXPECT_NEAR(sim->energy().bond_moment_spring, 0.5 * kb * theta * theta, 1e-8 * kb * theta * theta);
+  }
+  {  // the paper's model: no bond moment at all, only the shear spring's
+    Parameters off = p;
+    off.effects.clear();
+    auto sim = bonded_pair(off, r);
+    spin(*sim, Vec3(0, 0, theta / (1000 * 1e-8)), 1000);
+    EXPECT_NEAR(sim->particles().torque[1].z(), -ks * r * r * theta, 1e-9 * ks * r * r * theta);
+  }
+}
+
+// The moments break a bond where their rim stress reaches the strength (BondRimLoad): in twist
+// when 2 f |M_t| / r_c = c A_c, in bending when 4 f |M_b| / r_c = T A_c (f the moment-contribution
+// factor, F_n = 0); the broken bond then carries no moment.
+TEST(Effects, BondMomentsBreakABondAtTheRimStrength) {
+  const double r = 0.7e-3, f = 0.5;
+  const Parameters p = bond_moment_parameters(1.0, 1.0, f);
+  const double d = 2.0 * r, kn = pi * p.contact.E_c * d / 4.0, ks = p.contact.ks_kn * kn;
+  const double kb = kn * d * d / 16.0, kt = ks * d * d / 8.0, area = pi * r * r;
+  const double twist_limit = p.contact.cohesion * area * r / (2.0 * f * kt);
+  const double bend_limit = p.contact.tensile_strength * area * r / (4.0 * f * kb);
+  for (const auto& [axis, limit, mode] : {std::tuple{Vec3::UnitX(), twist_limit, FailureMode::shear},
+                                          std::tuple{Vec3::UnitZ(), bend_limit, FailureMode::tensile}}) {
+    auto sim = bonded_pair(p, r);
+    const double dtheta = limit / 999.5;  // per step: the limit falls half-way through step 1000
+    sim->particles().angular_velocity[1] = axis * (dtheta / sim->time_step());
+    int steps = 0;
+    while (sim->failures().empty() && steps < 2000) {
+      sim->step();
+      ++steps;
+    }
+    ASSERT_EQ(sim->failures().size(), 1u);
+    EXPECT_EQ(sim->failures()[0].mode, mode);
+    // Step k sees the rotation k dtheta: the first step past the limit breaks the bond.
+    EXPECT_EQ(steps, 1000);
+    sim->particles().angular_velocity[1].setZero();
+    sim->step();
+    EXPECT_EQ(sim->contacts().bond_moment[0].norm(), 0.0);
+    EXPECT_EQ(sim->particles().torque[1].norm(), 0.0);  // F_n = 0: the broken contact carries nothing
+  }
 }

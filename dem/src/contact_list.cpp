@@ -27,6 +27,10 @@ void ContactList::add(const ContactParameters& p, const Particles& s, std::int32
   state.push_back(st);
   shear_displacement.push_back(Vec3::Zero());
   normal.push_back((s.position[j] - s.position[i]).normalized());
+  bending_stiffness.push_back(0.0);
+  twisting_stiffness.push_back(0.0);
+  rim_moment_factor.push_back(0.0);
+  bond_moment.push_back(Vec3::Zero());
   force_on_b.push_back(Vec3::Zero());
   moment_direction.push_back(Vec3::Zero());
   arm_a.push_back(0.0);

@@ -11,6 +11,7 @@ std::unique_ptr<Effect> make_microcracks();
 std::unique_ptr<Effect> make_machine_compliance();
 std::unique_ptr<Effect> make_end_non_flatness();
 std::unique_ptr<Effect> make_end_friction();
+std::unique_ptr<Effect> make_bond_moments();
 
 const std::vector<std::unique_ptr<Effect>>& effect_catalogue() {
   static const std::vector<std::unique_ptr<Effect>> all = [] {
@@ -20,6 +21,7 @@ const std::vector<std::unique_ptr<Effect>>& effect_catalogue() {
     v.push_back(make_machine_compliance());
     v.push_back(make_end_non_flatness());
     v.push_back(make_end_friction());
+    v.push_back(make_bond_moments());
     return v;
   }();
   return all;

@@ -37,6 +37,7 @@ Simulation::Simulation(Particles particles, ContactList contacts, const Paramete
   skin_ = 0.1 * r_min_;
   const double phi_r = parameters_.contact.residual_friction_ratio * parameters_.contact.friction_angle;
   tan_phi_residual_ = std::tan(phi_r);
+  find_bond_moments();
   refresh_neighbours();
   update_time_step();
 }
@@ -68,6 +69,13 @@ void Simulation::refresh_neighbours() {
   wall_travel_ = 0.0;
   ++n_rebuilds_;
   timers_.neighbour_s += seconds(t0, Clock::now());
+}
+
+void Simulation::find_bond_moments() {
+  const ContactList& c = contacts_;
+  bond_moments_ = false;
+  for (std::size_t k = 0; k < c.size() && !bond_moments_; ++k)
+    bond_moments_ = c.bending_stiffness[k] > 0.0 || c.twisting_stiffness[k] > 0.0;
 }
 
 void Simulation::build_adjacency() {
@@ -104,6 +112,10 @@ double Simulation::critical_time_step() const {
     kt[j] += c.kn[k] + c.ks[k] * (1.0 + arm_j * gj);
     kr[i] += c.ks[k] * (arm_i * arm_i + arm_i / gi);
     kr[j] += c.ks[k] * (arm_j * arm_j + arm_j / gj);
+    if (bond_moments_) {  // the rotational springs couple the two spheres' rotations only
+      kr[i] += c.bending_stiffness[k] + c.twisting_stiffness[k];
+      kr[j] += c.bending_stiffness[k] + c.twisting_stiffness[k];
+    }
   }
   for (const Wall& w : walls_) {
     for (const std::int32_t i : w.candidates) {
@@ -140,7 +152,8 @@ void Simulation::compute_contact_forces() {
 
   // The fast path first: intact bonds in blocks whose bounds do not depend on the thread count,
   // so each contact takes the same path (vector body or remainder) however many threads run.
-  const bool kernel = intact_bond_kernel_ && !dashpots;
+  const bool kernel = intact_bond_kernel_ && !dashpots && !bond_moments_;  // the kernel has no bond moments
+  const bool moments = bond_moments_;
   if (kernel) {
     if (needs_full_law_.size() != c.size()) needs_full_law_.resize(c.size());  // only when the list changes
     constexpr std::int64_t block = 256;
@@ -172,6 +185,10 @@ void Simulation::compute_contact_forces() {
     const Vec3 &wa = s.angular_velocity[ia], &wb = s.angular_velocity[ib];
     if (c.state[k] != BondState::separated)
       advance_shear_displacement(c.shear_displacement[k], c.normal[k], g.normal, g.arm_a, g.arm_b, va, vb, wa, wb, dt);
+    BondRimLoad rim;
+    if (moments && c.state[k] == BondState::bonded)
+      rim = advance_bond_moment(c.bond_moment[k], c.normal[k], g.normal, wa, wb, dt, c.bending_stiffness[k],
+                                c.twisting_stiffness[k], c.rim_moment_factor[k]);
     c.normal[k] = g.normal;
     double cn = 0.0, cs = 0.0;
     Vec3 v_rel = Vec3::Zero();
@@ -190,8 +207,8 @@ void Simulation::compute_contact_forces() {
     }
     const ContactForce f = apply_contact_law(
         ContactStateRef{c.state[k], c.shear_displacement[k], c.equilibrium_distance[k], c.cohesion_force[k],
-                        c.tan_phi[k], c.kn[k], c.ks[k], c.tensile_force_limit[k]},
-        g, tan_phi_r, released, release, cn, cs, v_rel);
+                        c.tan_phi[k], c.kn[k], c.ks[k], c.tensile_force_limit[k], c.bond_moment[k]},
+        g, tan_phi_r, released, release, cn, cs, v_rel, rim);
     c.force_on_b[k] = f.force_on_b;
     c.moment_direction[k] = g.normal.cross(f.shear_force_on_a);
     c.arm_a[k] = g.arm_a;
@@ -226,6 +243,19 @@ void Simulation::gather_forces() {
     }
     s.force[i] = f;
     s.torque[i] = t;
+  }
+  if (!bond_moments_) return;
+  // The bond moments act on B and, reversed, on A (zero once a bond has failed).
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    Vec3 t = Vec3::Zero();
+    for (std::int32_t e = adjacency_start_[i]; e < adjacency_start_[i + 1]; ++e) {
+      const std::int32_t entry = adjacency_[e];
+      const std::int32_t k = entry >> 1;
+      if (c.state[k] != BondState::bonded) continue;
+      t += (entry & 1) ? c.bond_moment[k] : Vec3(-c.bond_moment[k]);
+    }
+    s.torque[i] += t;
   }
 }
 
@@ -342,6 +372,12 @@ Energy Simulation::energy() const {
     if (c.state[k] != BondState::bonded && c.normal_force[k] <= 0.0) continue;
     e.normal_spring += 0.5 * c.normal_force[k] * c.normal_force[k] / c.kn[k];
     e.shear_spring += 0.5 * c.ks[k] * c.shear_displacement[k].squaredNorm();
+    if (bond_moments_ && c.state[k] == BondState::bonded) {
+      const double twist = c.bond_moment[k].dot(c.normal[k]);
+      const Vec3 bending = c.bond_moment[k] - twist * c.normal[k];
+      if (c.bending_stiffness[k] > 0.0) e.bond_moment_spring += 0.5 * bending.squaredNorm() / c.bending_stiffness[k];
+      if (c.twisting_stiffness[k] > 0.0) e.bond_moment_spring += 0.5 * twist * twist / c.twisting_stiffness[k];
+    }
   }
   for (const Wall& w : walls_) {
     for (const std::int32_t i : w.candidates) {

@@ -115,6 +115,7 @@ void Simulation::load_state(StateReader& io) {
   failures_.resize(n_failures);
   for (FailureEvent& e : failures_) failure_io(io, e);
   for (std::int64_t& n : failure_counts_) io.value(n);
+  find_bond_moments();
   build_adjacency();
 }
 

@@ -10,6 +10,8 @@
 //                            friction or glue instead of a bond
 // Eq. 3 (moments at the contact point) is applied where the forces are gathered onto the spheres
 // (dem/simulation.cpp) from the shear force and the two lever arms returned here.
+//   - advance_bond_moment(): bending and twisting springs of a bond (effect `bond_moments`, off in
+//                            the paper's model), whose moments also load the bond's rim in Eqs. 4-5
 //
 // Sign conventions: n points from sphere A to sphere B; F_n > 0 is compression. The paper writes Eq. 1
 // as the force "acting on sphere A" with the same n; physically a compressed contact pushes A along -n,
@@ -182,7 +184,41 @@ struct ContactStateRef {
   double& kn;
   double& ks;
   double& tensile_force_limit;  // T A_c; 0 once the bond has failed
+  Vec3& bond_moment;            // moment of the bond's rotational springs on B (zeroed on failure)
 };
+
+// The bond moments as forces at the rim of the bond's cross-section A_c (radius r_c = (R_A + R_B) / 2,
+// Eq. 4), for the strength checks: a bending moment M_b adds |M_b| r_c / I = (4 |M_b| / r_c) / A_c to
+// the tensile stress at the rim and a twisting moment M_t adds |M_t| r_c / J = (2 |M_t| / r_c) / A_c
+// to the shear stress (I = pi r_c^4 / 4, J = 2 I), as the parallel bond of Potyondy & Cundall (2004),
+// each times its moment-contribution factor. Zero in the paper's model.
+struct BondRimLoad {
+  double tension = 0.0;  // N, added to -F_n in the Eq. 4 check
+  double shear = 0.0;    // N, added to |F_s| in the Eq. 5 check
+};
+
+// Effect `bond_moments`: a bond resists the relative rotation of its spheres as a short beam of the
+// bond's section would, with a bending spring k_b (rotation about an axis on the contact plane:
+// rolling) and a twisting spring k_t (about the normal). Incremental, as Eq. 2: the stored moment
+// on B is carried with the contact plane (its tangential part as u_s; its twist part stays on n)
+// and the step's relative rotation (w_B - w_A) dt, split on the mid-step normal, adds
+// -k_b dtheta_b - k_t dtheta_t. A rigid rotation of the pair changes no moment. Returns the rim
+// load of the new moment (`rim_moment_factor` = moment-contribution factor / r_c, 1/m).
+DEM_HOT_INLINE BondRimLoad advance_bond_moment(Vec3& moment, const Vec3& n_old, const Vec3& n, const Vec3& wa,
+                                               const Vec3& wb, double dt, double bending_stiffness,
+                                               double twisting_stiffness, double rim_moment_factor) {
+  const double twist_old = moment.dot(n_old);
+  Vec3 bending = moment - twist_old * n_old;
+  carry_shear_displacement(bending, n_old, n, 0.5 * (wa + wb).dot(n) * dt);
+  const Vec3 n_mid = (n_old + n).normalized();
+  const Vec3 dtheta = (wb - wa) * dt;
+  const double dtheta_t = dtheta.dot(n_mid);
+  const Vec3 dtheta_b = dtheta - dtheta_t * n_mid;
+  bending -= bending_stiffness * (dtheta_b - n * n.dot(dtheta_b));
+  const double twist = twist_old - twisting_stiffness * dtheta_t;
+  moment = bending + twist * n;
+  return {4.0 * rim_moment_factor * std::sqrt(bending.squaredNorm()), 2.0 * rim_moment_factor * std::abs(twist)};
+}
 
 // What an unbonded contact becomes when its spheres move apart past the release distance: a
 // separated candidate exactly as a pair that meets after packing is born (Section 2.1), so its
@@ -206,13 +242,14 @@ struct ContactForce {
 };
 
 // Eqs. 1, 2, 4, 5 for one contact over one time step; u_s must already hold this step's increment
-// (advance_shear_displacement). `tan_phi_residual` is tan(phi_r). `released` is what an unbonded
+// (advance_shear_displacement), and the bond moment its own (advance_bond_moment) whose `rim` load
+// enters the strength checks (zero without bond moments: the paper's Eqs. 4-5 exactly). `tan_phi_residual` is tan(phi_r). `released` is what an unbonded
 // contact becomes beyond `release_distance`: a separated pair with a new D_eq and springs. The
 // dashpots (N s/m) act on `relative_velocity` (contact_relative_velocity; pass zero when they are off).
 DEM_HOT_INLINE ContactForce apply_contact_law(ContactStateRef c, const PairGeometry& g, double tan_phi_residual,
                                               const ReleasedContact& released, double release_distance,
                                               double normal_dashpot, double shear_dashpot,
-                                              const Vec3& relative_velocity) {
+                                              const Vec3& relative_velocity, const BondRimLoad& rim = {}) {
   ContactForce out;
   if (c.state == BondState::separated) {
     if (g.distance >= c.equilibrium_distance) return out;
@@ -224,20 +261,24 @@ DEM_HOT_INLINE ContactForce apply_contact_law(ContactStateRef c, const PairGeome
   Vec3 fs = -c.ks * c.shear_displacement;                    // Eq. 2, force on B
 
   if (c.state == BondState::bonded) {
-    if (fn < -c.tensile_force_limit) {  // Eq. 4: tensile failure, the force drops to zero
+    if (fn - rim.tension < -c.tensile_force_limit) {  // Eq. 4: tensile failure, the force drops to zero
       c.state = BondState::cohesionless;
       c.cohesion_force = 0.0;
       c.tensile_force_limit = 0.0;
       c.shear_displacement.setZero();
+      c.bond_moment.setZero();
       out.failure = FailureMode::tensile;
       return out;
     }
     const double shear_strength = c.cohesion_force + fn * c.tan_phi;  // Eq. 5 times A_c
-    if (fs.squaredNorm() > shear_strength * shear_strength || shear_strength < 0.0) {
+    const double fs2 = fs.squaredNorm();
+    const double rim_shear = rim.shear == 0.0 ? fs2 : (std::sqrt(fs2) + rim.shear) * (std::sqrt(fs2) + rim.shear);
+    if (rim_shear > shear_strength * shear_strength || shear_strength < 0.0) {
       c.state = BondState::residual;  // cohesion lost, phi -> phi_r (Section 2.3)
       c.cohesion_force = 0.0;
       c.tensile_force_limit = 0.0;
       c.tan_phi = tan_phi_residual;
+      c.bond_moment.setZero();
       out.failure = FailureMode::shear;
     }
   }

@@ -23,6 +23,11 @@ struct ContactList {
   std::vector<BondState> state;
   std::vector<Vec3> shear_displacement;      // u_s, on the current contact plane
   std::vector<Vec3> normal;                  // contact normal at the last evaluation
+  // Bond moments (effect bond_moments; all zero in the paper's model, set when a bond is born).
+  std::vector<double> bending_stiffness;     // k_b, N m/rad
+  std::vector<double> twisting_stiffness;    // k_t, N m/rad
+  std::vector<double> rim_moment_factor;     // moment-contribution factor / r_c, 1/m (BondRimLoad)
+  std::vector<Vec3> bond_moment;             // N m, the rotational springs' moment on B (-this on A)
 
   // Results of the last force evaluation, gathered onto the spheres afterwards.
   std::vector<Vec3> force_on_b;
@@ -37,7 +42,9 @@ struct ContactList {
     return std::make_tuple(&ContactList::a, &ContactList::b, &ContactList::equilibrium_distance, &ContactList::kn,
                            &ContactList::ks, &ContactList::tensile_force_limit, &ContactList::cohesion_force,
                            &ContactList::tan_phi, &ContactList::point_fraction, &ContactList::state,
-                           &ContactList::shear_displacement, &ContactList::normal, &ContactList::force_on_b,
+                           &ContactList::shear_displacement, &ContactList::normal,
+                           &ContactList::bending_stiffness, &ContactList::twisting_stiffness,
+                           &ContactList::rim_moment_factor, &ContactList::bond_moment, &ContactList::force_on_b,
                            &ContactList::moment_direction, &ContactList::arm_a, &ContactList::arm_b,
                            &ContactList::normal_force, &ContactList::failure);
   }

@@ -1,6 +1,6 @@
 // The explicit DEM engine: one step is
 //   contact forces (Eqs. 1-5, in parallel over the flat contact list)
-//   -> gather onto spheres with Eq. 3 moments (in parallel over spheres, fixed order: results do not
+//   -> gather onto spheres with Eq. 3 moments (and the bond moments of effect bond_moments) (in parallel over spheres, fixed order: results do not
 //      depend on the number of threads)
 //   -> walls -> external force hooks (membrane, servo, ...) -> leapfrog integration with optional
 //      local damping -> failure log -> Verlet-list refresh when some sphere moved half a skin.
@@ -39,7 +39,8 @@ struct Energy {
   double rotational = 0.0;
   double normal_spring = 0.0;  // 1/2 K_n (D_eq - d)^2 over contacts carrying force
   double shear_spring = 0.0;   // 1/2 |F_s|^2 / K_s
-  double total() const { return translational + rotational + normal_spring + shear_spring; }
+  double bond_moment_spring = 0.0;  // 1/2 |M_b|^2 / k_b + 1/2 M_t^2 / k_t (effect bond_moments)
+  double total() const { return translational + rotational + normal_spring + shear_spring + bond_moment_spring; }
 };
 
 struct StepTimers {
@@ -127,6 +128,7 @@ private:
   void integrate();
   void log_failures();
   void build_adjacency();
+  void find_bond_moments();  // sets bond_moments_ from the contacts' rotational springs
   void check_stability() const;
 
   Parameters parameters_;
@@ -155,6 +157,7 @@ private:
   double max_step_displacement2_ = 0.0;
   double r_min_ = 0.0;
   bool intact_bond_kernel_ = true;
+  bool bond_moments_ = false;  // some bond has a bending or twisting spring (effect bond_moments)
   std::vector<std::uint8_t> needs_full_law_;  // per contact, from the kernel
 
   std::vector<FailureEvent> failures_;
