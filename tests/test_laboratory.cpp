@@ -200,3 +200,115 @@ TEST(Triaxial, ServoWallKeepsTheConfinementDuringAxialLoading) {
   EXPECT_NEAR(wall.normal_force_sum / (2.0 * pi * wall.radius * h) / 20e6, 1.0, 0.05);
   EXPECT_GT(wall.radius, 4e-3);  // the specimen dilates under the deviator
 }
+
+namespace {
+
+// The Brazilian disc of the tests: 400 spheres, D = 12 mm, t = 6 mm (as the small specimen's).
+Parameters brazilian_disc() {
+  Parameters p = small_specimen();
+  p.specimen.particles = 400;
+  p.specimen.diameter = 12e-3;
+  p.specimen.height = 6e-3;
+  p.test.type = TestKind::brazilian;
+  return p;
+}
+const Particles& disc_packing() {
+  static const Particles s = random_packing(brazilian_disc());
+  return s;
+}
+
+// Hondros' (plane) solution for a disc of radius R, thickness t, under two opposite point loads P
+// along z: the in-plane stresses (tension positive) at (x, z), per 2 P / (pi t). Exact for the
+// thickness-averaged stresses of a disc of any thickness (generalised plane stress; independent of
+// the elastic constants).
+Eigen::Vector2d hondros_sxx_szz(double x, double z, double radius) {
+  const double r1 = x * x + (radius - z) * (radius - z), r2 = x * x + (radius + z) * (radius + z);
+  const double d = 2.0 * radius;
+  const double sxx = -(x * x * (radius - z) / (r1 * r1) + x * x * (radius + z) / (r2 * r2) - 1.0 / d);
+  const double szz = -(std::pow(radius - z, 3) / (r1 * r1) + std::pow(radius + z, 3) / (r2 * r2) - 1.0 / d);
+  return {sxx, szz};
+}
+
+}  // namespace
+
+// The Brazilian test below its peak: the platen stress column is 2 P / (pi D t); the average stress
+// (per-sphere Love formula, branch from each sphere's centre to its contact points) over the spheres
+// whose centres lie within R / 2 of the disc's axis agrees with Hondros' field averaged over that
+// circle, sigma_xx tensile and sigma_zz compressive; the first cracks lie on the loaded diameter.
+TEST(Laboratory, BrazilianDiscCentreCarriesHondrosStress) {
+  Parameters p = brazilian_disc();
+  p.test.max_strain = 1.2e-3;  // about 40% of the peak (9.96 MPa at 2.0e-3 on this disc)
+  auto sim = make_bonded_simulation(disc_packing(), p);
+  const TestResult r = run_laboratory_test(*sim, p);
+  const double radius = 6e-3, t = 6e-3;
+  EXPECT_DOUBLE_EQ(r.area0, 0.5 * pi * 2.0 * radius * t);
+  const Wall& top = sim->walls()[1];
+  const Wall& bottom = sim->walls()[0];
+  const double force = 0.5 * (top.force_on_wall.z() - bottom.force_on_wall.z());  // P, mean of the platens
+  const HistoryRow& last = r.history.back();
+  EXPECT_NEAR(0.5 * (last.stress_top + last.stress_bottom), force / r.area0, 1e-9 * force / r.area0);
+  // The disc's axis is y, its centre at x = z = 0.
+  const Particles& s = sim->particles();
+  const ContactList& c = sim->contacts();
+  const double a = 0.5 * radius;
+  std::vector<char> inside(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i)
+    inside[i] = std::hypot(s.position[i].x(), s.position[i].z()) < a;
+  Eigen::Matrix3d sigma = Eigen::Matrix3d::Zero();
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    if (c.state[k] == BondState::separated) continue;
+    const Vec3 point = s.position[c.a[k]] + c.arm_a[k] * c.normal[k];
+    if (inside[c.a[k]]) sigma += (point - s.position[c.a[k]]) * (-c.force_on_b[k]).transpose();
+    if (inside[c.b[k]]) sigma += (point - s.position[c.b[k]]) * c.force_on_b[k].transpose();
+  }
+  sigma /= pi * a * a * t;
+  // Hondros averaged over the circle of radius a (polar midpoint rule, converged to 1e-4).
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  double weight = 0.0;
+  const int nr = 200, nt = 400;
+  for (int i = 0; i < nr; ++i)
+    for (int j = 0; j < nt; ++j) {
+      const double rho = a * (i + 0.5) / nr, th = 2.0 * pi * (j + 0.5) / nt;
+      mean += rho * hondros_sxx_szz(rho * std::cos(th), rho * std::sin(th), radius);
+      weight += rho;
+    }
+  mean *= 2.0 * force / (pi * t) / weight;
+  std::printf("P %.1f N, sigma_t %.3f MPa; centre circle: DEM sxx %.3f szz %.3f MPa, Hondros %.3f %.3f MPa\n", force,
+              force / r.area0 * 1e-6, sigma(0, 0) * 1e-6, sigma(2, 2) * 1e-6, mean.x() * 1e-6, mean.y() * 1e-6);
+  EXPECT_GT(sigma(0, 0), 0.0);
+  EXPECT_NEAR(sigma(0, 0), mean.x(), 0.15 * std::abs(mean.x()));  // 0.2% on this packing (~100 spheres)
+  EXPECT_NEAR(sigma(2, 2), mean.y(), 0.15 * std::abs(mean.y()));  // 7%
+}
+
+// To the peak: the Brazilian tensile strength is the peak of 2 P / (pi D t); the bonds break in
+// tension and on the loaded diameter (|x| < R / 4 for most of them: a uniform spread over the disc
+// would put 31% there). On this coarse disc between flat platens they start under the platens, not
+// at the centre (a finding reported in the README).
+TEST(Laboratory, BrazilianDiscSplitsAlongTheLoadedDiameter) {
+  Parameters p = brazilian_disc();
+  p.test.max_strain = 0.02;
+  auto sim = make_bonded_simulation(disc_packing(), p);
+  const TestResult r = run_laboratory_test(*sim, p);
+  double peak = 0.0;
+  std::int64_t peak_step = 0;
+  for (const HistoryRow& row : r.history)
+    if (0.5 * (row.stress_top + row.stress_bottom) > peak) {
+      peak = 0.5 * (row.stress_top + row.stress_bottom);
+      peak_step = row.step;
+    }
+  EXPECT_DOUBLE_EQ(r.tensile_strength, peak);
+  EXPECT_EQ(r.stop_reason, "post_peak");
+  EXPECT_EQ(r.peak_deviator, 0.0);
+  int on_diameter = 0, before_peak = 0, central = 0;
+  for (const FailureEvent& e : sim->failures()) {
+    if (e.step > peak_step) break;
+    EXPECT_EQ(e.mode, FailureMode::tensile);
+    ++before_peak;
+    if (std::abs(e.position.x()) < 0.25 * 6e-3) ++on_diameter;
+    if (std::abs(e.position.z()) < 0.5 * 6e-3) ++central;
+  }
+  std::printf("Brazilian strength %.3f MPa; %d bonds broken to the peak, %d on the loaded diameter, %d in |z| < R/2\n",
+              r.tensile_strength * 1e-6, before_peak, on_diameter, central);
+  ASSERT_GE(before_peak, 5);
+  EXPECT_GT(on_diameter, 0.7 * before_peak);
+}

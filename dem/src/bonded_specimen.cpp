@@ -4,7 +4,12 @@
 
 namespace dem {
 
+void turn_disc_for_brazilian_test(Particles& s, double thickness) {
+  for (Vec3& x : s.position) x = Vec3(x.x(), x.z() - 0.5 * thickness, -x.y());
+}
+
 std::unique_ptr<Simulation> make_bonded_simulation(Particles s, const Parameters& p) {
+  if (p.test.type == TestKind::brazilian) turn_disc_for_brazilian_test(s, p.specimen.height);
   s.velocity.assign(s.size(), Vec3::Zero());
   s.angular_velocity.assign(s.size(), Vec3::Zero());
   s.reference_position = s.position;

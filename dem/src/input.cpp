@@ -203,8 +203,10 @@ const std::vector<Key>& keys() {
     // test
     k.push_back(choice_key<TestKind>("test.type",
         {{"uniaxial", TestKind::uniaxial}, {"triaxial", TestKind::triaxial}, {"tension", TestKind::tension},
-         {"hydrostatic", TestKind::hydrostatic}},
-        [](Parameters& p) -> TestKind& { return p.test.type; }, "laboratory test (Sections 3.2, 4.4)"));
+         {"hydrostatic", TestKind::hydrostatic}, {"brazilian", TestKind::brazilian}},
+        [](Parameters& p) -> TestKind& { return p.test.type; },
+        "laboratory test (Sections 3.2, 4.4); brazilian: the specimen cylinder as a disc (diameter specimen.diameter_mm, "
+        "thickness specimen.height_mm) compressed across a diameter, tensile strength 2 P / (pi D t)"));
     k.push_back(real_key("test.confining_MPa", 0, 1e4, false, 1e6, [](Parameters& p) -> double& { return p.test.confining_pressure; },
         "confining pressure (triaxial)"));
     k.push_back(real_key("test.strain_rate_per_s", 0, 1e4, true, 1.0, [](Parameters& p) -> double& { return p.test.strain_rate; },

@@ -71,7 +71,10 @@ LaboratoryTest::LaboratoryTest(Simulation& sim, const Parameters& p, const Defor
   for (std::size_t i = 0; i < s.size(); ++i) r_mean += s.radius[i];
   r_mean /= static_cast<double>(s.size());
   radius_ = 0.5 * p.specimen.diameter;
-  area0_ = pi * radius_ * radius_;
+  // A Brazilian disc's platen stress is the indirect tensile stress at its centre (Hondros; ISRM
+  // 1978, ASTM D3967): sigma_t = 2 P / (pi D t), i.e. the platen force over pi D t / 2.
+  brazilian_ = kind == TestKind::brazilian;
+  area0_ = brazilian_ ? 0.5 * pi * p.specimen.diameter * p.specimen.height : pi * radius_ * radius_;
   target_pressure_ = confined ? p.test.confining_pressure : 0.0;
   platens_ = add_platens(sim, p, r_mean, deformable);
   lateral_ = make_lateral_boundary(sim, p, platens_.top, platens_.bottom, r_mean);
@@ -113,7 +116,8 @@ HistoryRow LaboratoryTest::sample(int stage, double pressure) const {
   const double r_now = radius_ * (1.0 + row.lateral_strain);
   static thread_local std::vector<char> everyone;
   everyone.assign(s.size(), 1);
-  const Eigen::Matrix3d sigma = average_stress(sim, everyone, pi * r_now * r_now * h);
+  const double volume = brazilian_ ? pi * radius_ * radius_ * p_.specimen.height : pi * r_now * r_now * h;
+  const Eigen::Matrix3d sigma = average_stress(sim, everyone, volume);
   row.love_axial_stress = -sigma(2, 2);
   row.love_lateral_stress = -0.5 * (sigma(0, 0) + sigma(1, 1));
   row.n_tensile = sim.n_failures(FailureMode::tensile);
@@ -251,6 +255,7 @@ void LaboratoryTest::load_axially(TestObserver* observer) {
     const HistoryRow row = sample(1, pressure);
     r.history.push_back(row);
     const double stress = sign * 0.5 * (row.stress_top + row.stress_bottom);  // loading stress, positive
+    // (Brazilian: 2 P / (pi D t) with P the mean platen force)
     g.curve.push_back({strain, stress - (tension ? 0.0 : pressure), sign * row.lateral_strain,
                        sign * row.gauge_axial_strain, sign * row.gauge_lateral_strain});
     const std::int64_t broken = row.n_tensile + row.n_shear - g.failures0;
@@ -280,8 +285,8 @@ void LaboratoryTest::load_axially(TestObserver* observer) {
   }
   r.macro = macro_properties(g.curve);
   if (!tension) r.macro.peak_stress += pressure;  // sigma_1 at the peak of the deviator
-  r.peak_deviator = tension ? 0.0 : g.peak - pressure;
-  if (tension) r.tensile_strength = g.peak;
+  r.peak_deviator = tension || brazilian_ ? 0.0 : g.peak - pressure;
+  if (tension || brazilian_) r.tensile_strength = g.peak;
   if (g.peak > 0.0) r.love_platen_difference = (g.love_at_peak - g.peak) / g.peak;
   g.stage = 2;
 }

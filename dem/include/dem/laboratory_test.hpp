@@ -8,6 +8,10 @@
 //   hydrostatic: the confinement stage alone, recording volumetric strain against pressure.
 //   tension:     spheres within the interaction range of the platens are glued to them
 //                (unbreakable, Section 4.4); the top platen is pulled up at strain_rate * H0.
+//   brazilian:   the specimen cylinder (diameter D, height t) turned into a disc with its axis along
+//                y (make_bonded_simulation), compressed across its diameter between the platens at
+//                strain_rate * D; the stress columns are 2 P / (pi D t) (the indirect tensile stress
+//                at the disc's centre) and its peak is the Brazilian tensile strength. No membrane.
 // The platens (dem/platens.hpp) are rigid or deformable; the lateral surface (dem/lateral_boundary.hpp)
 // is confined by the membrane (test.lateral_boundary: membrane) or by a rigid, frictionless
 // cylindrical wall servo-controlled to the pressure (servo_wall), or left free.
@@ -63,7 +67,7 @@ struct TestResult {
   MacroProperties macro;                 // compression: from the axial stage
   double confining_pressure = 0.0;       // Pa
   double peak_deviator = 0.0;            // Pa, peak (sigma_1 - p)
-  double tensile_strength = 0.0;         // Pa, tension test: peak tensile platen stress
+  double tensile_strength = 0.0;         // Pa, tension test: peak tensile platen stress; Brazilian: 2 P_max / (pi D t)
   double crack_initiation_stress = 0.0;  // Pa, stress when failures first exceed 0.5% of the bonds
   double bulk_modulus = 0.0;             // Pa, hydrostatic: p / volumetric strain
   double love_platen_difference = 0.0;   // (Love-Weber zz - platen) / platen at the peak
@@ -132,7 +136,8 @@ private:
   Simulation& sim_;
   Parameters p_;
   double target_pressure_ = 0.0;  // Pa, the confining pressure this test holds (0: unconfined)
-  double radius_ = 0.0, area0_ = 0.0;
+  double radius_ = 0.0, area0_ = 0.0;  // area0_: the platen force per stress (pi R^2; Brazilian pi D t / 2)
+  bool brazilian_ = false;
   Platens platens_;
   std::unique_ptr<LateralBoundary> lateral_;
   AxialGauge gauge_;  // from the reference positions at the start of axial loading

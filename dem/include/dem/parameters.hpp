@@ -16,7 +16,7 @@ inline constexpr double pi = 3.14159265358979323846;
 inline double deg_to_rad(double deg) { return deg * pi / 180.0; }
 
 enum class PackingKind { random, fcc };
-enum class TestKind { uniaxial, triaxial, tension, hydrostatic };
+enum class TestKind { uniaxial, triaxial, tension, hydrostatic, brazilian };
 enum class PlatenKind { rigid, fem };
 // Axial loading (Section 3.2): displacement increments each held until the platens balance (the
 // paper), or a constant platen velocity (faster; for comparison).
