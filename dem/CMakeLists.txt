@@ -28,6 +28,8 @@ target_link_libraries(dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX rockdem_flags)
 add_library(dem_io
   src/input.cpp
   src/output.cpp
+  src/run_checkpoint.cpp
+  src/run_summary.cpp
 )
 target_link_libraries(dem_io PUBLIC dem yaml-cpp nlohmann_json::nlohmann_json
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)

@@ -50,6 +50,13 @@ add_test(NAME cli_resume_after_kill
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=${rockdem_exe} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_resume
                  -DKILL_AFTER_S=2.5 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_resume.cmake)
 set_tests_properties(cli_resume_after_kill PROPERTIES LABELS integration)
+# The same with every effect that keeps state switched on (tests/check_resume.cmake: EFFECTS).
+add_test(NAME cli_resume_after_kill_with_effects
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=${rockdem_exe} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_resume_effects
+                 -DKILL_AFTER_S=4
+                 "-DEFFECTS=effects.bond_moments.bending_stiffness_factor=1,effects.bond_moments.twisting_stiffness_factor=1,effects.microcracks.fraction=0.1,effects.end_non_flatness.tilt_um=5,effects.machine_compliance.stiffness_N_per_m=2e8"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_resume.cmake)
+set_tests_properties(cli_resume_after_kill_with_effects PROPERTIES LABELS integration)
 add_test(NAME cli_resume_not_a_run_dir COMMAND ${rockdem_exe} run --resume ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(cli_resume_not_a_run_dir PROPERTIES PASS_REGULAR_EXPRESSION "rockdem: --resume .*not a run directory")
 

@@ -1,10 +1,18 @@
 # Kills `rockdem run` part-way (after its first checkpoints), resumes it with --resume DIR, and
 # checks that it finishes with the same summary numbers and the same history and crack log as an
 # uninterrupted run. Whenever the kill lands (before the first checkpoint, between checkpoints, or
-# after the end), once the run files exist the resumed run must agree.
+# after the end), once the run files exist the resumed run must agree. EFFECTS (optional) is a
+# comma-separated list of key=value settings (effects.<name>.<key>=...) that the run switches on:
+# their state (bond moments, crack gaps, end relief, a compliance spring) must resume too.
 set(args run --set specimen.particles=300 --set specimen.diameter_mm=8 --set specimen.height_mm=16
     --set specimen.porosity=0.44 --set specimen.max_overlap_ratio=0.08 --set output.vtk_frames=4
     --set output.checkpoint_interval_steps=3000)
+if(EFFECTS)
+  string(REPLACE "," ";" effect_settings "${EFFECTS}")
+  foreach(setting ${effect_settings})
+    list(APPEND args --set ${setting})
+  endforeach()
+endif()
 file(REMOVE_RECURSE ${OUT}/full ${OUT}/killed)
 execute_process(COMMAND ${ROCKDEM} ${args} --threads 1 --out ${OUT}/full RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
@@ -62,4 +70,10 @@ foreach(f history.csv cracks.csv)
 endforeach()
 if(EXISTS ${OUT}/killed/checkpoint.bin)
   message(FATAL_ERROR "a finished run left its checkpoint behind")
+endif()
+if(EFFECTS)
+  string(JSON n LENGTH "${b}" effects)
+  if(n EQUAL 0)
+    message(FATAL_ERROR "the resumed run reports no active effect; EFFECTS was ${EFFECTS}")
+  endif()
 endif()

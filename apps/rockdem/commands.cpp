@@ -6,6 +6,8 @@
 #include "dem/bonded_specimen.hpp"
 #include "dem/effects.hpp"
 #include "dem/laboratory_test.hpp"
+#include "dem/run_checkpoint.hpp"
+#include "dem/run_summary.hpp"
 #include "dem/state_io.hpp"
 #include "coupling/fem_platen.hpp"
 
@@ -36,15 +38,7 @@ int threads_in_use() { return omp_get_max_threads(); }
 
 void log(const std::string& m) { std::cerr << m << "\n"; }
 
-void write_json(const fs::path& path, const json& j) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error("cannot write '" + tmp.string() + "'");
-    out << std::setw(2) << j << "\n";
-  }
-  fs::rename(tmp, path);
-}
+void write_json(const fs::path& path, const json& j) { dem::write_json_file(path, j); }
 
 json packing_json(const dem::PackingReport& r) {
   return {{"expansion_stages", r.stages},
@@ -123,47 +117,11 @@ public:
     const std::int64_t step = test.simulation().step_count();
     if (checkpoint_interval_ <= 0 || step - last_checkpoint_ < checkpoint_interval_) return;
     last_checkpoint_ = step;
-    // Written aside and renamed: a kill while writing leaves the previous checkpoint intact.
-    const fs::path tmp = out_ / "checkpoint.bin.tmp";
-    {
-      std::ofstream f(tmp, std::ios::binary);
-      dem::StateWriter w(f);
-      w.tag("rockdem checkpoint v4");  // v2: walls carry glue_shear; v3: history rows carry the gauge; v4: wall relief, lateral boundary by name
-      w.value(fingerprint_);
-      w.value(frame_);
-      w.value(static_cast<std::uint64_t>(pvd_.entries().size()));
-      for (const auto& e : pvd_.entries()) {
-        w.value(e.time);
-        w.value(e.part);
-        w.value(e.file);
-      }
-      test.save_state(w);
-      if (!f) throw std::runtime_error("cannot write checkpoint '" + tmp.string() + "'");
-    }
-    fs::rename(tmp, out_ / "checkpoint.bin");
+    dem::write_run_checkpoint(out_ / "checkpoint.bin", fingerprint_, frame_, pvd_, test);
   }
   // Restores the observer and the test from DIR/checkpoint.bin; false if there is none.
   bool resume(dem::LaboratoryTest& test) {
-    const fs::path file = out_ / "checkpoint.bin";
-    if (!fs::exists(file)) return false;
-    std::ifstream f(file, std::ios::binary);
-    dem::StateReader r(f);
-    r.tag("rockdem checkpoint v4");
-    std::string fingerprint;
-    r.value(fingerprint);
-    if (fingerprint != fingerprint_)
-      throw std::runtime_error("checkpoint '" + file.string() + "' was written with other input parameters");
-    r.value(frame_);
-    std::uint64_t n = 0;
-    r.value(n);
-    std::vector<dem::PvdSeries::Entry> entries(n);
-    for (auto& e : entries) {
-      r.value(e.time);
-      r.value(e.part);
-      r.value(e.file);
-    }
-    pvd_.restore(std::move(entries));
-    test.load_state(r);
+    if (!dem::read_run_checkpoint(out_ / "checkpoint.bin", fingerprint_, frame_, pvd_, test)) return false;
     last_checkpoint_ = test.simulation().step_count();
     return true;
   }
@@ -203,23 +161,6 @@ json platens_json(const dem::Parameters& p, const std::vector<std::shared_ptr<co
   j["coupling_update_s"] = update;
   j["ram_balance_relative"] = balance;
   return j;
-}
-
-json moduli_json(const dem::Moduli& m) {
-  return {{"E_tangent_50_GPa", m.E_tangent_50 * 1e-9}, {"E_average_GPa", m.E_average * 1e-9},
-          {"E_secant_50_GPa", m.E_secant_50 * 1e-9},   {"nu_tangent_50", m.nu_tangent_50},
-          {"nu_average", m.nu_average},                {"nu_secant_50", m.nu_secant_50},
-          {"seating_strain", m.seating_strain}};
-}
-
-// What each modulus in summary.json means (dem/measurement.hpp), written beside the numbers.
-json moduli_definitions() {
-  return {{"tangent_50", "least-squares slope over 45-55% of the peak (deviator in triaxial tests) on the first rise"},
-          {"average", "least-squares slope over 40-60% of the peak on the first rise (E_GPa and nu are these, platen)"},
-          {"secant_50", "stress / strain at 50% of the peak, strains from the start of axial loading"},
-          {"seating_strain", "axial-strain intercept of the average line: the strain lost to the toe"},
-          {"platen", "axial: platen approach / height; lateral: boundary spheres' radial displacement over their radial position"},
-          {"gauge", "axial: distance change of two sphere planes at mid-height -+ gauge_length_mm / 2; lateral: boundary spheres between them"}};
 }
 
 // A failed run must not look like a result: its files move to DIR/failed_run with the reason.
@@ -317,58 +258,13 @@ int run(const CommonOptions& o_in) {
   dem::write_history_csv(out / "history.csv", r.history);
   dem::write_failures_csv(out / "cracks.csv", sim->failures());
   const dem::MacroProperties& m = r.macro;
-  const char* test_names[] = {"uniaxial", "triaxial", "tension", "hydrostatic"};
-  const std::string test_name = test_names[static_cast<int>(p.test.type)];
-  json j = {
-      {"test", test_name},
-      {"confining_MPa", r.confining_pressure * 1e-6},
-      {"peak_deviator_MPa", r.peak_deviator * 1e-6},
-      {"tensile_strength_MPa", r.tensile_strength * 1e-6},
-      {"bulk_modulus_GPa", r.bulk_modulus * 1e-9},
-      {"love_platen_difference", r.love_platen_difference},
-      {"membrane", {{"area", p.test.membrane_current_area ? "current" : "initial"},
-                    {"area_m2", r.membrane_area},
-                    {"particles", r.membrane_particles},
-                    {"gained", r.membrane_gained},
-                    {"lost", r.membrane_lost},
-                    {"reidentify_interval_steps", p.test.membrane_interval}}},
-      {"confinement_steps", r.confinement_steps},
-      {"lateral_boundary", p.test.lateral_boundary == dem::LateralBoundaryKind::membrane ? "membrane" : "servo_wall"},
-      {"loading", p.test.loading == dem::LoadingMode::velocity ? "velocity" : "incremental"},
-      {"increments", r.increments},
-      {"unbalanced_increments", r.unbalanced_increments},
-      {"platens", platens_json(p, platens)},
-      {"effects", dem::active_effects(p)},
-      {"E_GPa", m.platen.E_average * 1e-9},
-      {"E_secant_GPa", m.platen.E_secant_50 * 1e-9},
-      {"nu", m.platen.nu_average},
-      {"seating_strain", m.platen.seating_strain},
-      {"moduli", {{"definitions", moduli_definitions()},
-                  {"platen", moduli_json(m.platen)},
-                  {"gauge", moduli_json(m.gauge)},
-                  {"gauge_length_mm", r.gauge_length * 1e3}}},
-      {"peak_axial_stress_MPa", m.peak_stress * 1e-6},
-      {"strain_at_peak", m.strain_at_peak},
-      {"crack_initiation_stress_MPa", r.crack_initiation_stress * 1e-6},
-      {"n_particles", r.n_particles},
-      {"n_bonds", r.n_bonds_initial},
-      {"n_bonds_final", r.n_bonds_final},
-      {"n_tensile_failures", sim->n_failures(dem::FailureMode::tensile)},
-      {"n_shear_failures", sim->n_failures(dem::FailureMode::shear)},
-      {"n_residual_slips", sim->n_failures(dem::FailureMode::residual)},
-      {"steps", r.steps},
-      {"wall_s", r.wall_s},
-      {"time_step_s", r.time_step},
-      {"density_scaling", p.integration.density_scaling},
-      {"local_damping", p.integration.local_damping},
-      {"strain_rate_per_s", p.test.strain_rate},
-      {"stop_reason", r.stop_reason},
-      {"specimen_height_mm", r.height0 * 1e3},
-      {"threads", threads_in_use()},
-      {"version", ROCKDEM_VERSION},
-      {"packing", packing_info},
-      {"parameters", json::parse(dem::parameters_as_json(p))},
-  };
+  const std::string test_name = dem::test_name(p.test.type);
+  json j = dem::test_summary(p, r, *sim);
+  j["platens"] = platens_json(p, platens);
+  j["threads"] = threads_in_use();
+  j["version"] = ROCKDEM_VERSION;
+  j["packing"] = packing_info;
+  j["parameters"] = json::parse(dem::parameters_as_json(p));
   write_json(out / "summary.json", j);
   fs::remove(out / "checkpoint.bin");
   std::cout << std::setprecision(4) << test_name << ": ";
@@ -376,6 +272,8 @@ int run(const CommonOptions& o_in) {
     std::cout << "p " << r.confining_pressure * 1e-6 << " MPa, bulk modulus " << r.bulk_modulus * 1e-9 << " GPa; ";
   else if (p.test.type == dem::TestKind::tension)
     std::cout << "tensile strength " << r.tensile_strength * 1e-6 << " MPa; ";
+  else if (p.test.type == dem::TestKind::brazilian)
+    std::cout << "Brazilian tensile strength " << r.tensile_strength * 1e-6 << " MPa (2 P / (pi D t)); ";
   else if (p.test.type == dem::TestKind::triaxial)
     std::cout << "p " << r.confining_pressure * 1e-6 << " MPa, peak deviator " << r.peak_deviator * 1e-6 << " MPa; ";
   std::cout << "E " << m.platen.E_average * 1e-9 << " GPa (40-60% of peak, platen strain; gauge "
