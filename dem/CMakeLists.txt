@@ -18,6 +18,8 @@ add_library(dem
   src/membrane.cpp
   src/platens.cpp
   src/servo_wall.cpp
+  src/test_protocol.cpp
+  src/axial_loading.cpp
   src/wall.cpp
 )
 target_include_directories(dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

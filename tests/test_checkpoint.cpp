@@ -39,17 +39,17 @@ void expect_same(const TestResult& a, const TestResult& b) {
     EXPECT_EQ(a.history[i].lateral_strain, b.history[i].lateral_strain) << "row " << i;
     EXPECT_EQ(a.history[i].n_tensile, b.history[i].n_tensile) << "row " << i;
   }
-  EXPECT_EQ(a.macro.platen.E_average, b.macro.platen.E_average);
-  EXPECT_EQ(a.macro.platen.nu_average, b.macro.platen.nu_average);
-  EXPECT_EQ(a.macro.gauge.E_average, b.macro.gauge.E_average);  // the gauge is rebuilt on load
-  EXPECT_EQ(a.macro.gauge.nu_average, b.macro.gauge.nu_average);
-  EXPECT_GT(a.macro.gauge.E_average, 0.0);
-  EXPECT_EQ(a.macro.peak_stress, b.macro.peak_stress);
+  EXPECT_EQ(a.axial.macro.platen.E_average, b.axial.macro.platen.E_average);
+  EXPECT_EQ(a.axial.macro.platen.nu_average, b.axial.macro.platen.nu_average);
+  EXPECT_EQ(a.axial.macro.gauge.E_average, b.axial.macro.gauge.E_average);  // the gauge is rebuilt on load
+  EXPECT_EQ(a.axial.macro.gauge.nu_average, b.axial.macro.gauge.nu_average);
+  EXPECT_GT(a.axial.macro.gauge.E_average, 0.0);
+  EXPECT_EQ(a.axial.macro.peak_stress, b.axial.macro.peak_stress);
   EXPECT_EQ(a.steps, b.steps);
   EXPECT_EQ(a.n_bonds_final, b.n_bonds_final);
   EXPECT_EQ(a.stop_reason, b.stop_reason);
-  EXPECT_EQ(a.membrane_gained, b.membrane_gained);
-  EXPECT_EQ(a.increments, b.increments);
+  EXPECT_EQ(a.lateral.gained, b.lateral.gained);
+  EXPECT_EQ(a.axial.increments, b.axial.increments);
 }
 
 void resume_equals_uninterrupted(const Parameters& p, std::int64_t kill_step) {

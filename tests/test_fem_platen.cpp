@@ -59,9 +59,9 @@ TEST(FemPlaten, VeryStiffPlatenReproducesTheRigidPlaten) {
   p.platens.type = PlatenKind::fem;
   p.platens.E = 200e9 * 1e4;
   const PlatenRun stiff = run_with(p);
-  EXPECT_NEAR(stiff.result.macro.platen.E_average / rigid.result.macro.platen.E_average, 1.0, 2e-3);
-  EXPECT_NEAR(stiff.result.macro.platen.nu_average, rigid.result.macro.platen.nu_average, 2e-3);
-  EXPECT_NEAR(stiff.result.macro.peak_stress / rigid.result.macro.peak_stress, 1.0, 5e-3);
+  EXPECT_NEAR(stiff.result.axial.macro.platen.E_average / rigid.result.axial.macro.platen.E_average, 1.0, 2e-3);
+  EXPECT_NEAR(stiff.result.axial.macro.platen.nu_average, rigid.result.axial.macro.platen.nu_average, 2e-3);
+  EXPECT_NEAR(stiff.result.axial.macro.peak_stress / rigid.result.axial.macro.peak_stress, 1.0, 5e-3);
 }
 
 TEST(FemPlaten, SteelPlatenComplianceLowersTheApparentModulusAndIntervalRefinementChangesLittle) {
@@ -71,15 +71,15 @@ TEST(FemPlaten, SteelPlatenComplianceLowersTheApparentModulusAndIntervalRefineme
   const PlatenRun steel = run_with(p);
   // Platen approach includes the platens' own compression: the apparent E drops (by about
   // 2 t E_specimen / (H E_steel) ~ 5% here) and stays within the same order.
-  EXPECT_LT(steel.result.macro.platen.E_average, 0.995 * rigid.result.macro.platen.E_average);
-  EXPECT_GT(steel.result.macro.platen.E_average, 0.7 * rigid.result.macro.platen.E_average);
+  EXPECT_LT(steel.result.axial.macro.platen.E_average, 0.995 * rigid.result.axial.macro.platen.E_average);
+  EXPECT_GT(steel.result.axial.macro.platen.E_average, 0.7 * rigid.result.axial.macro.platen.E_average);
   p.platens.update_interval = 5;
   const PlatenRun fine = run_with(p);
-  std::printf("E rigid %.4g, steel %.4g, steel (interval 5) %.4g GPa; nu %.4f %.4f %.4f\n", rigid.result.macro.platen.E_average * 1e-9,
-              steel.result.macro.platen.E_average * 1e-9, fine.result.macro.platen.E_average * 1e-9, rigid.result.macro.platen.nu_average,
-              steel.result.macro.platen.nu_average, fine.result.macro.platen.nu_average);
-  EXPECT_NEAR(fine.result.macro.platen.E_average / steel.result.macro.platen.E_average, 1.0, 0.02);  // measured 0.9%
-  EXPECT_NEAR(fine.result.macro.platen.nu_average, steel.result.macro.platen.nu_average, 5e-3);
+  std::printf("E rigid %.4g, steel %.4g, steel (interval 5) %.4g GPa; nu %.4f %.4f %.4f\n", rigid.result.axial.macro.platen.E_average * 1e-9,
+              steel.result.axial.macro.platen.E_average * 1e-9, fine.result.axial.macro.platen.E_average * 1e-9, rigid.result.axial.macro.platen.nu_average,
+              steel.result.axial.macro.platen.nu_average, fine.result.axial.macro.platen.nu_average);
+  EXPECT_NEAR(fine.result.axial.macro.platen.E_average / steel.result.axial.macro.platen.E_average, 1.0, 0.02);  // measured 0.9%
+  EXPECT_NEAR(fine.result.axial.macro.platen.nu_average, steel.result.axial.macro.platen.nu_average, 5e-3);
 }
 
 TEST(FemPlaten, DirectTensionThroughGluedSteelPlatens) {
@@ -88,7 +88,7 @@ TEST(FemPlaten, DirectTensionThroughGluedSteelPlatens) {
   p.test.max_strain = 2e-3;
   p.platens.type = PlatenKind::fem;
   auto sim_hooks = run_with(p);
-  EXPECT_GT(sim_hooks.result.tensile_strength, 5e6);
+  EXPECT_GT(sim_hooks.result.axial.tensile_strength, 5e6);
   EXPECT_EQ(sim_hooks.result.stop_reason, "post_peak");
   for (const auto& h : sim_hooks.hooks) {
     const Eigen::Vector3d f = h->sphere_force_sum();
@@ -146,6 +146,6 @@ TEST(FemPlaten, TriaxialTestThroughSteelPlatens) {
     ASSERT_GT(std::abs(f.z()), 10.0);
     EXPECT_LT((f + h->ram_reaction()).norm() / f.norm(), 1e-6);
   }
-  EXPECT_LT(steel.result.macro.platen.E_average, 0.995 * rigid.result.macro.platen.E_average);
-  EXPECT_GT(steel.result.macro.platen.E_average, 0.7 * rigid.result.macro.platen.E_average);
+  EXPECT_LT(steel.result.axial.macro.platen.E_average, 0.995 * rigid.result.axial.macro.platen.E_average);
+  EXPECT_GT(steel.result.axial.macro.platen.E_average, 0.7 * rigid.result.axial.macro.platen.E_average);
 }

@@ -1,5 +1,6 @@
 // Input keys: defaults, units, overrides, and one-line errors for bad values.
 #include "dem/input.hpp"
+#include "dem/test_protocol.hpp"
 
 #include <gtest/gtest.h>
 
@@ -92,4 +93,26 @@ TEST(Input, BadFilesAreReported) {
   EXPECT_NE(error_of({}, f).find("not valid YAML"), std::string::npos);
   const std::string g = write("rockdem_bad2.yaml", "contact:\n  E_c_GPa: 100\n  bogus_key: 1\n");
   EXPECT_NE(error_of({}, g).find("unknown input key 'contact.bogus_key'"), std::string::npos);
+}
+
+// test.type takes its names from the protocol table (dem/test_protocol.hpp): every row is a valid
+// input, names and kinds map one to one, and the stages of each test are the ones its README row
+// describes.
+TEST(Input, TestTypesAreTheProtocolTable) {
+  std::vector<std::string> names;
+  for (const dem::TestProtocol& t : dem::test_protocols()) {
+    const dem::Parameters p = dem::read_parameters("", {std::string("test.type=") + t.name});
+    EXPECT_EQ(p.test.type, t.kind) << t.name;
+    EXPECT_EQ(&dem::test_protocol(t.kind), &t);
+    EXPECT_TRUE(t.confinement || t.axial_loading) << t.name;
+    names.push_back(t.name);
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"uniaxial", "triaxial", "tension", "hydrostatic", "brazilian"}));
+  using dem::TestKind;
+  EXPECT_TRUE(dem::test_protocol(TestKind::triaxial).confinement && dem::test_protocol(TestKind::triaxial).axial_loading);
+  EXPECT_FALSE(dem::test_protocol(TestKind::hydrostatic).axial_loading);
+  EXPECT_EQ(dem::test_protocol(TestKind::tension).axial_direction, -1.0);
+  EXPECT_TRUE(dem::test_protocol(TestKind::tension).glued_platens);
+  EXPECT_EQ(dem::test_protocol(TestKind::brazilian).setup, dem::SpecimenSetup::brazilian_disc);
+  EXPECT_THROW(dem::read_parameters("", {"test.type=shear_box"}), dem::InputError);
 }

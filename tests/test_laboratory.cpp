@@ -89,7 +89,7 @@ TEST(Hydrostatic, ServoControlledLateralWallHoldsThePressure) {
   auto sim = make_bonded_simulation(packing(), p);
   const TestResult r = run_laboratory_test(*sim, p);
   EXPECT_EQ(r.stop_reason, "confined");
-  EXPECT_EQ(r.membrane_particles, 0u);
+  EXPECT_EQ(r.lateral.particles, 0u);
   const Wall& wall = sim->walls().back();
   ASSERT_EQ(wall.shape, WallShape::cylinder);
   const double h = sim->walls()[1].point.z() - sim->walls()[0].point.z();
@@ -113,8 +113,8 @@ TEST(Incremental, EveryAcceptedIncrementHasBalancedPlatens) {
   p.test.balance_tolerance = 0.01;
   auto sim = make_bonded_simulation(packing(), p);
   const TestResult r = run_laboratory_test(*sim, p);
-  ASSERT_GT(r.increments, 20);
-  EXPECT_EQ(r.unbalanced_increments, 0);
+  ASSERT_GT(r.axial.increments, 20);
+  EXPECT_EQ(r.axial.unbalanced_increments, 0);
   int rows = 0;
   for (const HistoryRow& row : r.history) {
     if (row.stage != 1) continue;
@@ -122,14 +122,14 @@ TEST(Incremental, EveryAcceptedIncrementHasBalancedPlatens) {
     const double mean = 0.5 * (row.stress_top + row.stress_bottom);
     EXPECT_LT(std::abs(row.stress_top - row.stress_bottom), 0.01 * std::abs(mean)) << "step " << row.step;
   }
-  EXPECT_EQ(rows, r.increments);
+  EXPECT_EQ(rows, r.axial.increments);
   // Incremental loading holds each increment to balance: its slope is the equilibrium response,
   // the probe's increment between equilibria at 1e-3 and 2e-3 (past this specimen's seating).
   const verification::ElasticProbeResult probe = verification::elastic_compression(packing(), p);
-  std::printf("incremental gauge E %.4g GPa nu %.4f, probe gauge E %.4g GPa nu %.4f\n", r.macro.gauge.E_average * 1e-9,
-              r.macro.gauge.nu_average, probe.gauge.E * 1e-9, probe.gauge.nu);
-  EXPECT_NEAR(r.macro.gauge.E_average / probe.gauge.E, 1.0, 0.03);
-  EXPECT_NEAR(r.macro.gauge.nu_average, probe.gauge.nu, 0.03);
+  std::printf("incremental gauge E %.4g GPa nu %.4f, probe gauge E %.4g GPa nu %.4f\n", r.axial.macro.gauge.E_average * 1e-9,
+              r.axial.macro.gauge.nu_average, probe.gauge.E * 1e-9, probe.gauge.nu);
+  EXPECT_NEAR(r.axial.macro.gauge.E_average / probe.gauge.E, 1.0, 0.03);
+  EXPECT_NEAR(r.axial.macro.gauge.nu_average, probe.gauge.nu, 0.03);
 }
 
 TEST(Triaxial, ConfinementRaisesStrength) {
@@ -140,17 +140,17 @@ TEST(Triaxial, ConfinementRaisesStrength) {
   p.test.confining_pressure = 20e6;
   auto b = make_bonded_simulation(packing(), p);
   const TestResult rt = run_laboratory_test(*b, p);
-  EXPECT_GT(rt.confinement_steps, 0);
-  EXPECT_GT(rt.peak_deviator, ru.macro.peak_stress);  // pressure-dependent strength (Fig. 11)
+  EXPECT_GT(rt.confinement.steps, 0);
+  EXPECT_GT(rt.axial.peak_deviator, ru.axial.macro.peak_stress);  // pressure-dependent strength (Fig. 11)
   // Sec. 4.2, Fig. 12: "all curves have the same slope (Young's modulus)": the bonds are linear
   // springs, so confinement does not change the elastic response (internal gauge, no seating).
   // Compared at one deviator level, 10-30 MPa, below the first failures of either test.
   const double eu = test_support::gauge_modulus_between(ru, 10e6, 30e6);
   const double et = test_support::gauge_modulus_between(rt, 10e6, 30e6);
   std::printf("gauge E at 10-30 MPa: uniaxial %.4g GPa, triaxial 20 MPa %.4g GPa (40-60%% of peak: %.4g, %.4g)\n",
-              eu * 1e-9, et * 1e-9, ru.macro.gauge.E_average * 1e-9, rt.macro.gauge.E_average * 1e-9);
+              eu * 1e-9, et * 1e-9, ru.axial.macro.gauge.E_average * 1e-9, rt.axial.macro.gauge.E_average * 1e-9);
   EXPECT_NEAR(et / eu, 1.0, 0.05);
-  EXPECT_GT(rt.membrane_gained + rt.membrane_lost, 0);  // the boundary set follows the bulging
+  EXPECT_GT(rt.lateral.gained + rt.lateral.lost, 0);  // the boundary set follows the bulging
 }
 
 TEST(Tension, GluedPlatensFailTheSpecimenByTensileBreaks) {
@@ -171,7 +171,7 @@ TEST(Tension, GluedPlatensFailTheSpecimenByTensileBreaks) {
   const double et = test_support::gauge_modulus_between(r, 4e6, 12e6);
   const double ec = test_support::gauge_modulus_between(rc, 4e6, 12e6);
   std::printf("gauge E at 4-12 MPa: tension %.4g GPa, compression %.4g GPa; tensile strength %.4g MPa\n", et * 1e-9,
-              ec * 1e-9, r.tensile_strength * 1e-6);
+              ec * 1e-9, r.axial.tensile_strength * 1e-6);
   EXPECT_NEAR(et / ec, 1.0, 0.05);
   EXPECT_GT(sim->n_failures(FailureMode::tensile), 10 * std::max<std::int64_t>(1, sim->n_failures(FailureMode::shear)));
 }
@@ -193,7 +193,7 @@ TEST(Triaxial, ServoWallKeepsTheConfinementDuringAxialLoading) {
   const double ew = test_support::gauge_modulus_between(r, 10e6, 30e6);
   const double em = test_support::gauge_modulus_between(rm, 10e6, 30e6);
   std::printf("gauge E at 10-30 MPa: servo wall %.4g GPa, membrane %.4g GPa (40-60%% of peak: %.4g, %.4g)\n", ew * 1e-9,
-              em * 1e-9, r.macro.gauge.E_average * 1e-9, rm.macro.gauge.E_average * 1e-9);
+              em * 1e-9, r.axial.macro.gauge.E_average * 1e-9, rm.axial.macro.gauge.E_average * 1e-9);
   EXPECT_NEAR(ew / em, 1.0, 0.05);
   const Wall& wall = sim->walls().back();
   const double h = sim->walls()[1].point.z() - sim->walls()[0].point.z();
@@ -296,9 +296,9 @@ TEST(Laboratory, BrazilianDiscSplitsAlongTheLoadedDiameter) {
       peak = 0.5 * (row.stress_top + row.stress_bottom);
       peak_step = row.step;
     }
-  EXPECT_DOUBLE_EQ(r.tensile_strength, peak);
+  EXPECT_DOUBLE_EQ(r.axial.tensile_strength, peak);
   EXPECT_EQ(r.stop_reason, "post_peak");
-  EXPECT_EQ(r.peak_deviator, 0.0);
+  EXPECT_EQ(r.axial.peak_deviator, 0.0);
   int on_diameter = 0, before_peak = 0, central = 0;
   for (const FailureEvent& e : sim->failures()) {
     if (e.step > peak_step) break;
@@ -308,7 +308,7 @@ TEST(Laboratory, BrazilianDiscSplitsAlongTheLoadedDiameter) {
     if (std::abs(e.position.z()) < 0.5 * 6e-3) ++central;
   }
   std::printf("Brazilian strength %.3f MPa; %d bonds broken to the peak, %d on the loaded diameter, %d in |z| < R/2\n",
-              r.tensile_strength * 1e-6, before_peak, on_diameter, central);
+              r.axial.tensile_strength * 1e-6, before_peak, on_diameter, central);
   ASSERT_GE(before_peak, 5);
   EXPECT_GT(on_diameter, 0.7 * before_peak);
 }

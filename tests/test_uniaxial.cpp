@@ -32,7 +32,7 @@ TEST(Uniaxial, RunsToPostPeakAndCrackLogMatchesBondStates) {
   for (const HistoryRow& row : r.history) {
     if (row.n_tensile + row.n_shear > 0) break;
     const double mean = 0.5 * (row.stress_top + row.stress_bottom);
-    if (mean > 0.2 * r.macro.peak_stress) {
+    if (mean > 0.2 * r.axial.macro.peak_stress) {
       EXPECT_NEAR(row.stress_top / row.stress_bottom, 1.0, 0.05);
     }
   }
@@ -55,12 +55,12 @@ TEST(Uniaxial, QuasiStaticModuliAgreeWithTheEquilibriumProbe) {
   const double e_test = test_support::gauge_modulus_between(r, 10e6, 30e6);
   std::printf("test: gauge E at 10-30 MPa %.4g GPa; 40-60%%: platen E %.4g, gauge E %.4g, seating %.3g (gauge %.3g); "
               "probe: platen E %.4g nu %.4f, gauge E %.4g nu %.4f\n",
-              e_test * 1e-9, r.macro.platen.E_average * 1e-9, r.macro.gauge.E_average * 1e-9,
-              r.macro.platen.seating_strain, r.macro.gauge.seating_strain, probe.platen.E * 1e-9, probe.platen.nu,
+              e_test * 1e-9, r.axial.macro.platen.E_average * 1e-9, r.axial.macro.gauge.E_average * 1e-9,
+              r.axial.macro.platen.seating_strain, r.axial.macro.gauge.seating_strain, probe.platen.E * 1e-9, probe.platen.nu,
               probe.gauge.E * 1e-9, probe.gauge.nu);
   EXPECT_NEAR(e_test / probe.gauge.E, 1.0, 0.05);
-  EXPECT_GT(r.macro.platen.seating_strain, 0.0);  // the rough ends seat: a toe in the platen strain
-  EXPECT_LT(std::abs(r.macro.gauge.seating_strain), 0.2 * r.macro.platen.seating_strain);  // not in the gauge
+  EXPECT_GT(r.axial.macro.platen.seating_strain, 0.0);  // the rough ends seat: a toe in the platen strain
+  EXPECT_LT(std::abs(r.axial.macro.gauge.seating_strain), 0.2 * r.axial.macro.platen.seating_strain);  // not in the gauge
 }
 
 // Quasi-static loading: halving the default strain rate leaves the stress-strain curve before
@@ -84,7 +84,7 @@ TEST(Uniaxial, HalvingTheStrainRateChangesTheCurveAndStrengthLittle) {
     ASSERT_GT(sa, 0.0);
     EXPECT_NEAR(sb / sa, 1.0, 0.03) << "at strain " << e;
   }
-  EXPECT_NEAR(rb.macro.peak_stress / ra.macro.peak_stress, 1.0, 0.05);
+  EXPECT_NEAR(rb.axial.macro.peak_stress / ra.axial.macro.peak_stress, 1.0, 0.05);
 }
 
 TEST(Determinism, OneAndTwoThreadsGiveIdenticalForces) {

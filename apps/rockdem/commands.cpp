@@ -9,6 +9,7 @@
 #include "dem/run_checkpoint.hpp"
 #include "dem/run_summary.hpp"
 #include "dem/state_io.hpp"
+#include "dem/test_protocol.hpp"
 #include "coupling/fem_platen.hpp"
 
 #include <nlohmann/json.hpp>
@@ -257,7 +258,7 @@ int run(const CommonOptions& o_in) {
   }
   dem::write_history_csv(out / "history.csv", r.history);
   dem::write_failures_csv(out / "cracks.csv", sim->failures());
-  const dem::MacroProperties& m = r.macro;
+  const dem::MacroProperties& m = r.axial.macro;
   const std::string test_name = dem::test_name(p.test.type);
   json j = dem::test_summary(p, r, *sim);
   j["platens"] = platens_json(p, platens);
@@ -268,14 +269,22 @@ int run(const CommonOptions& o_in) {
   write_json(out / "summary.json", j);
   fs::remove(out / "checkpoint.bin");
   std::cout << std::setprecision(4) << test_name << ": ";
-  if (p.test.type == dem::TestKind::hydrostatic)
-    std::cout << "p " << r.confining_pressure * 1e-6 << " MPa, bulk modulus " << r.bulk_modulus * 1e-9 << " GPa; ";
-  else if (p.test.type == dem::TestKind::tension)
-    std::cout << "tensile strength " << r.tensile_strength * 1e-6 << " MPa; ";
-  else if (p.test.type == dem::TestKind::brazilian)
-    std::cout << "Brazilian tensile strength " << r.tensile_strength * 1e-6 << " MPa (2 P / (pi D t)); ";
-  else if (p.test.type == dem::TestKind::triaxial)
-    std::cout << "p " << r.confining_pressure * 1e-6 << " MPa, peak deviator " << r.peak_deviator * 1e-6 << " MPa; ";
+  const dem::TestProtocol& protocol = dem::test_protocol(p.test.type);
+  if (protocol.confinement) std::cout << "p " << r.confining_pressure * 1e-6 << " MPa, ";
+  switch (protocol.peak) {
+    case dem::PeakMeasure::none:
+      std::cout << "bulk modulus " << r.confinement.bulk_modulus * 1e-9 << " GPa; ";
+      break;
+    case dem::PeakMeasure::tensile:
+      std::cout << "tensile strength " << r.axial.tensile_strength * 1e-6 << " MPa; ";
+      break;
+    case dem::PeakMeasure::indirect_tensile:
+      std::cout << "Brazilian tensile strength " << r.axial.tensile_strength * 1e-6 << " MPa (2 P / (pi D t)); ";
+      break;
+    case dem::PeakMeasure::compressive:
+      std::cout << "peak deviator " << r.axial.peak_deviator * 1e-6 << " MPa; ";
+      break;
+  }
   std::cout << "E " << m.platen.E_average * 1e-9 << " GPa (40-60% of peak, platen strain; gauge "
             << m.gauge.E_average * 1e-9 << ", secant at 50% " << m.platen.E_secant_50 * 1e-9 << "), nu "
             << m.platen.nu_average << " (gauge " << m.gauge.nu_average << "), seating strain "

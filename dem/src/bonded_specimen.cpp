@@ -1,6 +1,7 @@
 #include "dem/bonded_specimen.hpp"
 
 #include "dem/effects.hpp"
+#include "dem/test_protocol.hpp"
 
 namespace dem {
 
@@ -9,7 +10,7 @@ void turn_disc_for_brazilian_test(Particles& s, double thickness) {
 }
 
 std::unique_ptr<Simulation> make_bonded_simulation(Particles s, const Parameters& p) {
-  if (p.test.type == TestKind::brazilian) turn_disc_for_brazilian_test(s, p.specimen.height);
+  if (test_protocol(p.test.type).setup == SpecimenSetup::brazilian_disc) turn_disc_for_brazilian_test(s, p.specimen.height);
   s.velocity.assign(s.size(), Vec3::Zero());
   s.angular_velocity.assign(s.size(), Vec3::Zero());
   s.reference_position = s.position;

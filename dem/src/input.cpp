@@ -1,3 +1,4 @@
+#include "dem/test_protocol.hpp"
 #include "dem/input.hpp"
 
 #include "dem/effects.hpp"
@@ -201,9 +202,9 @@ const std::vector<Key>& keys() {
     k.push_back(real_key("integration.overlap_limit", 0, 1, true, 1.0, [](Parameters& p) -> double& { return p.integration.overlap_limit; },
         "instability if a contact's (D_eq - d) / D_eq exceeds this"));
     // test
-    k.push_back(choice_key<TestKind>("test.type",
-        {{"uniaxial", TestKind::uniaxial}, {"triaxial", TestKind::triaxial}, {"tension", TestKind::tension},
-         {"hydrostatic", TestKind::hydrostatic}, {"brazilian", TestKind::brazilian}},
+    std::vector<std::pair<std::string, TestKind>> tests;
+    for (const TestProtocol& t : test_protocols()) tests.emplace_back(t.name, t.kind);
+    k.push_back(choice_key<TestKind>("test.type", tests,
         [](Parameters& p) -> TestKind& { return p.test.type; },
         "laboratory test (Sections 3.2, 4.4); brazilian: the specimen cylinder as a disc (diameter specimen.diameter_mm, "
         "thickness specimen.height_mm) compressed across a diameter, tensile strength 2 P / (pi D t)"));

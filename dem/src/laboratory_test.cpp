@@ -15,21 +15,9 @@ template <class IO, class R>
 void result_io(IO& io, R& r) {
   io.tag("result");
   io.values(r.history);
-  io.value(r.macro);
   io.value(r.confining_pressure);
-  io.value(r.peak_deviator);
-  io.value(r.tensile_strength);
   io.value(r.crack_initiation_stress);
-  io.value(r.bulk_modulus);
-  io.value(r.love_platen_difference);
-  io.value(r.increments);
-  io.value(r.unbalanced_increments);
-  io.value(r.membrane_gained);
-  io.value(r.membrane_lost);
-  io.value(r.membrane_particles);
-  io.value(r.membrane_area);
   io.value(r.steps);
-  io.value(r.confinement_steps);
   io.value(r.wall_s);
   io.value(r.time_step);
   io.value(r.height0);
@@ -39,6 +27,18 @@ void result_io(IO& io, R& r) {
   io.value(r.n_bonds_initial);
   io.value(r.n_bonds_final);
   io.value(r.stop_reason);
+  io.value(r.confinement.steps);
+  io.value(r.confinement.bulk_modulus);
+  io.value(r.axial.macro);
+  io.value(r.axial.peak_deviator);
+  io.value(r.axial.tensile_strength);
+  io.value(r.axial.love_platen_difference);
+  io.value(r.axial.increments);
+  io.value(r.axial.unbalanced_increments);
+  io.value(r.lateral.gained);
+  io.value(r.lateral.lost);
+  io.value(r.lateral.particles);
+  io.value(r.lateral.area);
 }
 
 template <class IO, class P>
@@ -54,7 +54,6 @@ void progress_io(IO& io, P& g) {
   io.value(g.peak);
   io.value(g.strain_at_peak);
   io.value(g.love_at_peak);
-  io.value(g.increment);
   io.value(g.bonds0);
   io.value(g.failures0);
   io.values(g.curve);
@@ -63,18 +62,16 @@ void progress_io(IO& io, P& g) {
 }  // namespace
 
 LaboratoryTest::LaboratoryTest(Simulation& sim, const Parameters& p, const DeformablePlatenFactory& deformable)
-    : sim_(sim), p_(p) {
+    : sim_(sim), p_(p), protocol_(test_protocol(p.test.type)), loading_(make_axial_loading(p)) {
   const Particles& s = sim.particles();
-  const TestKind kind = p.test.type;
-  const bool confined = kind == TestKind::triaxial || kind == TestKind::hydrostatic;
+  const bool confined = protocol_.confinement;
   double r_mean = 0.0;
   for (std::size_t i = 0; i < s.size(); ++i) r_mean += s.radius[i];
   r_mean /= static_cast<double>(s.size());
   radius_ = 0.5 * p.specimen.diameter;
   // A Brazilian disc's platen stress is the indirect tensile stress at its centre (Hondros; ISRM
   // 1978, ASTM D3967): sigma_t = 2 P / (pi D t), i.e. the platen force over pi D t / 2.
-  brazilian_ = kind == TestKind::brazilian;
-  area0_ = brazilian_ ? 0.5 * pi * p.specimen.diameter * p.specimen.height : pi * radius_ * radius_;
+  area0_ = protocol_.setup == SpecimenSetup::brazilian_disc ? 0.5 * pi * p.specimen.diameter * p.specimen.height : pi * radius_ * radius_;
   target_pressure_ = confined ? p.test.confining_pressure : 0.0;
   platens_ = add_platens(sim, p, r_mean, deformable);
   lateral_ = make_lateral_boundary(sim, p, platens_.top, platens_.bottom, r_mean);
@@ -116,7 +113,7 @@ HistoryRow LaboratoryTest::sample(int stage, double pressure) const {
   const double r_now = radius_ * (1.0 + row.lateral_strain);
   static thread_local std::vector<char> everyone;
   everyone.assign(s.size(), 1);
-  const double volume = brazilian_ ? pi * radius_ * radius_ * p_.specimen.height : pi * r_now * r_now * h;
+  const double volume = protocol_.setup == SpecimenSetup::brazilian_disc ? pi * radius_ * radius_ * p_.specimen.height : pi * r_now * r_now * h;
   const Eigen::Matrix3d sigma = average_stress(sim, everyone, volume);
   row.love_axial_stress = -sigma(2, 2);
   row.love_lateral_stress = -0.5 * (sigma(0, 0) + sigma(1, 1));
@@ -173,13 +170,13 @@ void LaboratoryTest::confine(TestObserver* observer) {
   }
   w[platens_.top].velocity.setZero();
   w[platens_.bottom].velocity.setZero();
-  r.confinement_steps = sim_.step_count() - g.step0;
+  r.confinement.steps = sim_.step_count() - g.step0;
   if (!balanced) r.stop_reason = "confinement_not_balanced";
   if (!r.history.empty()) {
     const HistoryRow& last = r.history.back();
-    if (last.volumetric_strain > 0.0) r.bulk_modulus = target / last.volumetric_strain;
+    if (last.volumetric_strain > 0.0) r.confinement.bulk_modulus = target / last.volumetric_strain;
   }
-  if (p_.test.type == TestKind::hydrostatic) {
+  if (!protocol_.axial_loading) {
     if (r.stop_reason.empty()) r.stop_reason = "confined";
     g.stage = 2;
   } else {
@@ -201,62 +198,31 @@ void LaboratoryTest::begin_axial() {
   g.bonds0 = static_cast<std::int64_t>(sim_.n_bonds());
   g.failures0 = sim_.n_failures(FailureMode::tensile) + sim_.n_failures(FailureMode::shear);
   g.axial0 = sim_.step_count();
-  g.increment = p_.test.strain_increment * g.h0;
-  const double sign = p_.test.type == TestKind::tension ? -1.0 : 1.0;  // +1: compression
-  const bool incremental = p_.test.loading == LoadingMode::incremental;
-  sim_.walls()[platens_.top].velocity = incremental ? Vec3::Zero() : Vec3(0, 0, -sign * p_.test.strain_rate * g.h0);
+  loading_->begin(sim_, platens_, g.h0, protocol_.axial_direction);
 }
 
 void LaboratoryTest::load_axially(TestObserver* observer) {
   Progress& g = progress_;
   TestResult& r = result_;
-  const bool tension = p_.test.type == TestKind::tension;
-  const double sign = tension ? -1.0 : 1.0;
-  const bool incremental = p_.test.loading == LoadingMode::incremental;
-  const std::int64_t interval = std::max(1, p_.output.history_interval);
+  AxialLoadingResult& a = r.axial;
+  const double sign = protocol_.axial_direction;
+  // A compression peak is sigma_1 at the peak of the deviator; a tensile one carries no pressure.
+  const bool compressive = protocol_.peak == PeakMeasure::compressive;
   const double frame_strain = p_.output.vtk_frames > 0 ? p_.test.max_strain / p_.output.vtk_frames : 0.0;
   const std::int64_t ci_threshold = std::max<std::int64_t>(1, static_cast<std::int64_t>(0.005 * g.bonds0));
   const double pressure = target_pressure_;
-  const Wall& top = sim_.walls()[platens_.top];
-  const Wall& bottom = sim_.walls()[platens_.bottom];
   while (true) {
-    if (incremental) {
-      // Section 3.2: "the top-end displacement is increased by a certain amount, and this
-      // displacement is then kept constant until the system reaches equilibrium", judged by the
-      // balance of the two platen stresses.
-      sim_.translate_wall(platens_.top, Vec3(0, 0, -sign * g.increment));
-      int held = 0;
-      bool balanced = false;
-      while (held < p_.test.max_hold_steps) {
-        lateral_->hold_pressure(sim_, pressure);
-        sim_.step();
-        ++held;
-        const double st = top.force_on_wall.z(), sb = -bottom.force_on_wall.z();
-        const double mean = 0.5 * std::abs(st + sb);
-        if (held >= 10 && mean > 0.0 && std::abs(st - sb) < p_.test.balance_tolerance * mean) {
-          balanced = true;
-          break;
-        }
-      }
-      ++r.increments;
-      if (!balanced) ++r.unbalanced_increments;
-      if (balanced && held < 100)
-        g.increment = std::min(1.5 * g.increment, 5.0 * p_.test.strain_increment * g.h0);
-    } else {
-      lateral_->hold_pressure(sim_, pressure);
-      sim_.step();
-    }
-    const std::int64_t k = sim_.step_count() - g.axial0;
+    const bool row_due = loading_->advance(sim_, platens_, *lateral_, pressure);
     const double strain = sign * (g.h0 - platen_gap(sim_, platens_)) / g.h0;  // loading strain, positive
     std::string stop;
     if (strain >= p_.test.max_strain) stop = "max_strain";
-    if (!incremental && k % interval != 0 && stop.empty()) continue;
+    if (!row_due && stop.empty()) continue;
 
     const HistoryRow row = sample(1, pressure);
     r.history.push_back(row);
     const double stress = sign * 0.5 * (row.stress_top + row.stress_bottom);  // loading stress, positive
     // (Brazilian: 2 P / (pi D t) with P the mean platen force)
-    g.curve.push_back({strain, stress - (tension ? 0.0 : pressure), sign * row.lateral_strain,
+    g.curve.push_back({strain, stress - (compressive ? pressure : 0.0), sign * row.lateral_strain,
                        sign * row.gauge_axial_strain, sign * row.gauge_lateral_strain});
     const std::int64_t broken = row.n_tensile + row.n_shear - g.failures0;
     if (r.crack_initiation_stress == 0.0 && broken >= ci_threshold) r.crack_initiation_stress = stress;
@@ -283,21 +249,22 @@ void LaboratoryTest::load_axially(TestObserver* observer) {
     }
     if (observer) observer->on_safe_point(*this);
   }
-  r.macro = macro_properties(g.curve);
-  if (!tension) r.macro.peak_stress += pressure;  // sigma_1 at the peak of the deviator
-  r.peak_deviator = tension || brazilian_ ? 0.0 : g.peak - pressure;
-  if (tension || brazilian_) r.tensile_strength = g.peak;
-  if (g.peak > 0.0) r.love_platen_difference = (g.love_at_peak - g.peak) / g.peak;
+  a.macro = macro_properties(g.curve);
+  if (compressive) {
+    a.macro.peak_stress += pressure;  // sigma_1 at the peak of the deviator
+    a.peak_deviator = g.peak - pressure;
+  } else {
+    a.tensile_strength = g.peak;
+  }
+  if (g.peak > 0.0) a.love_platen_difference = (g.love_at_peak - g.peak) / g.peak;
+  a.increments = loading_->increments();
+  a.unbalanced_increments = loading_->unbalanced_increments();
   g.stage = 2;
 }
 
 void LaboratoryTest::finish() {
   TestResult& r = result_;
-  const LateralBoundaryReport b = lateral_->report();
-  r.membrane_gained = b.gained;
-  r.membrane_lost = b.lost;
-  r.membrane_particles = b.particles;
-  r.membrane_area = b.area;
+  r.lateral = lateral_->report();
   r.steps = sim_.step_count() - progress_.step0;
   r.n_bonds_final = sim_.n_bonds();
 }
@@ -315,18 +282,20 @@ TestResult LaboratoryTest::run(TestObserver* observer) {
 }
 
 void LaboratoryTest::save_state(StateWriter& w) const {
-  w.tag("rockdem laboratory test v3");
+  w.tag("rockdem laboratory test v4");  // v4: results by stage, the axial loading's own state
   TestResult r = result_;
   r.wall_s = wall_s_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start_).count();
   result_io(w, r);
   progress_io(w, progress_);
   w.value(std::string(lateral_->name()));
   lateral_->save_state(w);
+  w.value(std::string(loading_->name()));
+  loading_->save_state(w);
   sim_.save_state(w);
 }
 
 void LaboratoryTest::load_state(StateReader& r) {
-  r.tag("rockdem laboratory test v3");
+  r.tag("rockdem laboratory test v4");
   result_io(r, result_);
   progress_io(r, progress_);
   std::string boundary;
@@ -335,6 +304,12 @@ void LaboratoryTest::load_state(StateReader& r) {
     throw std::runtime_error("checkpoint: it was written by a test with another lateral boundary (" + boundary +
                              ", this input: " + lateral_->name() + ")");
   lateral_->load_state(r);
+  std::string loading;
+  r.value(loading);
+  if (loading != loading_->name())
+    throw std::runtime_error("checkpoint: it was written by a test with another axial loading (" + loading +
+                             ", this input: " + loading_->name() + ")");
+  loading_->load_state(r);
   sim_.load_state(r);
   // The gauge is a function of the reference positions, which the simulation state carries.
   if (progress_.stage >= 1) gauge_ = axial_gauge(sim_.particles(), 0.5);

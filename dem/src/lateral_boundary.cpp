@@ -3,6 +3,7 @@
 #include "dem/measurement.hpp"
 #include "dem/membrane.hpp"
 #include "dem/servo_wall.hpp"
+#include "dem/test_protocol.hpp"
 
 namespace dem {
 
@@ -11,7 +12,7 @@ void FreeSurface::begin_axial(const Particles& s) { boundary_ = lateral_boundary
 std::unique_ptr<LateralBoundary> make_lateral_boundary(Simulation& sim, const Parameters& p, std::size_t top,
                                                        std::size_t bottom, double mean_radius) {
   const double radius = 0.5 * p.specimen.diameter;
-  const bool confined = p.test.type == TestKind::triaxial || p.test.type == TestKind::hydrostatic;
+  const bool confined = test_protocol(p.test.type).confinement;
   if (!confined) return std::make_unique<FreeSurface>(radius);
   if (p.test.lateral_boundary == LateralBoundaryKind::servo_wall)
     return std::make_unique<ServoWall>(sim, p.contact, radius, mean_radius, top, bottom);

@@ -1,5 +1,7 @@
 #include "dem/platens.hpp"
 
+#include "dem/test_protocol.hpp"
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -16,7 +18,7 @@ Platens add_platens(Simulation& sim, const Parameters& p, double mean_radius, co
   Wall bottom = make_plane(Vec3(0, 0, z_lo), Vec3::UnitZ(), e, a, mu);
   Wall top = make_plane(Vec3(0, 0, z_hi), -Vec3::UnitZ(), e, a, mu);
   using Interface = PlatenParameters::Interface;
-  const bool tension = p.test.type == TestKind::tension;
+  const bool tension = test_protocol(p.test.type).glued_platens;
   if (tension || p.platens.interface != Interface::sliding) {  // Section 4.4: the interface must not fail
     const double reach = (p.contact.interaction_range - 1.0) * mean_radius;
     bottom.glue(s, reach);

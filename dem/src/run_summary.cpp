@@ -1,6 +1,7 @@
 #include "dem/run_summary.hpp"
 
 #include "dem/effects.hpp"
+#include "dem/test_protocol.hpp"
 
 #include <fstream>
 #include <iomanip>
@@ -31,37 +32,28 @@ json moduli_definitions() {
 
 }  // namespace
 
-std::string test_name(TestKind kind) {
-  switch (kind) {
-    case TestKind::uniaxial: return "uniaxial";
-    case TestKind::triaxial: return "triaxial";
-    case TestKind::tension: return "tension";
-    case TestKind::hydrostatic: return "hydrostatic";
-    case TestKind::brazilian: return "brazilian";
-  }
-  return "unknown";
-}
+std::string test_name(TestKind kind) { return test_protocol(kind).name; }
 
 json test_summary(const Parameters& p, const TestResult& r, const Simulation& sim) {
-  const MacroProperties& m = r.macro;
+  const MacroProperties& m = r.axial.macro;
   return {
       {"test", test_name(p.test.type)},
       {"confining_MPa", r.confining_pressure * 1e-6},
-      {"peak_deviator_MPa", r.peak_deviator * 1e-6},
-      {"tensile_strength_MPa", r.tensile_strength * 1e-6},
-      {"bulk_modulus_GPa", r.bulk_modulus * 1e-9},
-      {"love_platen_difference", r.love_platen_difference},
+      {"peak_deviator_MPa", r.axial.peak_deviator * 1e-6},
+      {"tensile_strength_MPa", r.axial.tensile_strength * 1e-6},
+      {"bulk_modulus_GPa", r.confinement.bulk_modulus * 1e-9},
+      {"love_platen_difference", r.axial.love_platen_difference},
       {"membrane", {{"area", p.test.membrane_current_area ? "current" : "initial"},
-                    {"area_m2", r.membrane_area},
-                    {"particles", r.membrane_particles},
-                    {"gained", r.membrane_gained},
-                    {"lost", r.membrane_lost},
+                    {"area_m2", r.lateral.area},
+                    {"particles", r.lateral.particles},
+                    {"gained", r.lateral.gained},
+                    {"lost", r.lateral.lost},
                     {"reidentify_interval_steps", p.test.membrane_interval}}},
-      {"confinement_steps", r.confinement_steps},
+      {"confinement_steps", r.confinement.steps},
       {"lateral_boundary", p.test.lateral_boundary == LateralBoundaryKind::membrane ? "membrane" : "servo_wall"},
       {"loading", p.test.loading == LoadingMode::velocity ? "velocity" : "incremental"},
-      {"increments", r.increments},
-      {"unbalanced_increments", r.unbalanced_increments},
+      {"increments", r.axial.increments},
+      {"unbalanced_increments", r.axial.unbalanced_increments},
       {"effects", active_effects(p)},
       {"E_GPa", m.platen.E_average * 1e-9},
       {"E_secant_GPa", m.platen.E_secant_50 * 1e-9},

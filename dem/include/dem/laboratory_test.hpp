@@ -1,6 +1,5 @@
-// Laboratory tests on the bonded specimen (Sections 3.2, 4.4): uniaxial and triaxial compression,
-// hydrostatic loading and direct tension, between rigid platens.
-//
+// Laboratory tests on the bonded specimen (Sections 3.2, 4.4), run as the stages their row of
+// dem/test_protocol.hpp names:
 //   uniaxial:    bottom platen fixed, top platen driven down at strain_rate * H0.
 //   triaxial:    confinement first: the membrane (Eq. 6, dem/membrane.hpp) and both platens
 //                (servo-controlled to the same stress) bring the all-round pressure up to p and hold
@@ -14,11 +13,8 @@
 //                at the disc's centre) and its peak is the Brazilian tensile strength. No membrane.
 // The platens (dem/platens.hpp) are rigid or deformable; the lateral surface (dem/lateral_boundary.hpp)
 // is confined by the membrane (test.lateral_boundary: membrane) or by a rigid, frictionless
-// cylindrical wall servo-controlled to the pressure (servo_wall), or left free.
-// Axial loading is either at constant platen velocity (test.loading: velocity), or as the paper
-// does it (incremental): the top platen jumps by an increment, then holds until the top and bottom
-// platen stresses differ by less than test.balance_tolerance; the increment grows by 1.5 (up to 5x
-// the first) when the balance came within 100 steps.
+// cylindrical wall servo-controlled to the pressure (servo_wall), or left free. The axial stage
+// loads at constant platen velocity or by held increments (dem/axial_loading.hpp).
 // Axial stress: platen force over the initial cross-section (compression positive); axial strain
 // two ways: platen approach over the height at the start of axial loading, and an internal gauge
 // over the central half of the height (dem/measurement.hpp: AxialGauge, what a laboratory's LVDTs
@@ -30,11 +26,13 @@
 // forces) is sampled beside the platen stress.
 #pragma once
 
+#include "dem/axial_loading.hpp"
 #include "dem/lateral_boundary.hpp"
 #include "dem/measurement.hpp"
 #include "dem/parameters.hpp"
 #include "dem/platens.hpp"
 #include "dem/simulation.hpp"
+#include "dem/test_protocol.hpp"
 
 #include <chrono>
 #include <memory>
@@ -62,28 +60,39 @@ struct HistoryRow {
   double unbalanced_force_ratio;
 };
 
-struct TestResult {
-  std::vector<HistoryRow> history;
-  MacroProperties macro;                 // compression: from the axial stage
-  double confining_pressure = 0.0;       // Pa
-  double peak_deviator = 0.0;            // Pa, peak (sigma_1 - p)
-  double tensile_strength = 0.0;         // Pa, tension test: peak tensile platen stress; Brazilian: 2 P_max / (pi D t)
-  double crack_initiation_stress = 0.0;  // Pa, stress when failures first exceed 0.5% of the bonds
-  double bulk_modulus = 0.0;             // Pa, hydrostatic: p / volumetric strain
+// What the confinement stage adds (triaxial, hydrostatic).
+struct ConfinementResult {
+  std::int64_t steps = 0;
+  double bulk_modulus = 0.0;  // Pa, p / volumetric strain at the end of the stage
+};
+
+// What the axial loading stage adds.
+struct AxialLoadingResult {
+  MacroProperties macro;                 // moduli and peak of the loading curve
+  double peak_deviator = 0.0;            // Pa, compression: peak (sigma_1 - p)
+  double tensile_strength = 0.0;         // Pa, tension: peak tensile platen stress; Brazilian: 2 P_max / (pi D t)
   double love_platen_difference = 0.0;   // (Love-Weber zz - platen) / platen at the peak
-  std::int64_t increments = 0;            // incremental loading: accepted increments
-  std::int64_t unbalanced_increments = 0; // ... of which accepted after test.max_hold_steps
-  std::int64_t membrane_gained = 0, membrane_lost = 0;
-  std::size_t membrane_particles = 0;
-  double membrane_area = 0.0;            // m^2, A_b used at the end
-  std::int64_t steps = 0, confinement_steps = 0;
+  std::int64_t increments = 0;           // incremental loading: accepted increments
+  std::int64_t unbalanced_increments = 0;  // ... of which accepted after test.max_hold_steps
+};
+
+struct TestResult {
+  // What every test measures.
+  std::vector<HistoryRow> history;
+  double confining_pressure = 0.0;       // Pa
+  double crack_initiation_stress = 0.0;  // Pa, stress when failures first exceed 0.5% of the bonds
+  std::int64_t steps = 0;
   double wall_s = 0.0;
   double time_step = 0.0;                // s
-  double height0 = 0.0;                  // m, at the start of axial loading
+  double height0 = 0.0;                  // m, platen gap at the start of the last stage
   double gauge_length = 0.0;             // m, reference length of the internal axial gauge
-  double area0 = 0.0;                    // m^2
+  double area0 = 0.0;                    // m^2, platen force per stress (pi R^2; Brazilian pi D t / 2)
   std::size_t n_particles = 0, n_bonds_initial = 0, n_bonds_final = 0;
   std::string stop_reason;
+  // What its stages and its lateral boundary add.
+  ConfinementResult confinement;
+  AxialLoadingResult axial;
+  LateralBoundaryReport lateral;         // the membrane's bookkeeping (zero for the others)
 };
 
 class LaboratoryTest;
@@ -121,7 +130,6 @@ public:
     std::int64_t step0 = 0, axial0 = 0;
     double h0 = 0.0;               // m, height at the start of the stage
     double next_frame = 0.0, peak = 0.0, strain_at_peak = 0.0, love_at_peak = 0.0;
-    double increment = 0.0;        // m, incremental loading
     std::int64_t bonds0 = 0, failures0 = 0;
     std::vector<StressStrainPoint> curve;
   };
@@ -135,11 +143,12 @@ private:
 
   Simulation& sim_;
   Parameters p_;
+  const TestProtocol& protocol_;  // which stages run (dem/test_protocol.hpp)
   double target_pressure_ = 0.0;  // Pa, the confining pressure this test holds (0: unconfined)
   double radius_ = 0.0, area0_ = 0.0;  // area0_: the platen force per stress (pi R^2; Brazilian pi D t / 2)
-  bool brazilian_ = false;
   Platens platens_;
   std::unique_ptr<LateralBoundary> lateral_;
+  std::unique_ptr<AxialLoading> loading_;  // velocity or increments (dem/axial_loading.hpp)
   AxialGauge gauge_;  // from the reference positions at the start of axial loading
   TestResult result_;
   Progress progress_;
