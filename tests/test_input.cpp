@@ -77,7 +77,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"contact.fricton_deg=30", "unknown input key 'contact.fricton_deg'"},
                       BadCase{"contacts.E_c_GPa=30", "unknown input section 'contacts'"},
                       BadCase{"specimen.packing=hexagonal", "random | fcc"},
-                      BadCase{"test.type=brazilian", "uniaxial | triaxial | tension | hydrostatic"},
+                      BadCase{"test.type=shear_box", "uniaxial | triaxial | tension | hydrostatic | brazilian"},
                       BadCase{"platens.type=steel", "rigid | fem"},
                       BadCase{"platens.diameter_mm=10", "at least as wide as the specimen"},
                       BadCase{"platens.element_degree=3", "platens.element_degree"},
