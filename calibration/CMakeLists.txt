@@ -1,0 +1,10 @@
+# Calibration to a measured rock (Section 4): datasets, the strength objective (Eq. 9) over computed
+# failure envelopes, the evaluation history.
+add_library(calibration
+  src/dataset.cpp
+  src/envelope.cpp
+  src/gp_optimizer.cpp
+  src/history.cpp
+)
+target_include_directories(calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(calibration PUBLIC dem_io)

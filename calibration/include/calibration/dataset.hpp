@@ -1,0 +1,31 @@
+// A measured rock as calibration reads it: a dataset folder (data/<name>/dataset.yaml plus one CSV
+// per test, see data/README.md) whose tests are triaxial compressions at given confinements.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace calibration {
+
+struct MeasuredTest {
+  double confining_pressure = 0.0;  // Pa
+  std::string file;                 // CSV beside dataset.yaml
+  bool in_envelope = true;          // use: envelope (false: excluded, with the reason in the yaml)
+  std::vector<double> axial_strain; // compression positive
+  std::vector<double> sigma_1;      // Pa, axial stress (the deviator of the file plus p when it is one)
+  double peak_sigma_1 = 0.0;        // Pa, the largest of sigma_1
+};
+
+struct Dataset {
+  std::string name, rock;
+  std::string stress_measure;  // "deviator" or "sigma_1": what the files' ordinate is
+  std::vector<MeasuredTest> tests;
+  // The tests of the envelope, by increasing confinement.
+  std::vector<const MeasuredTest*> envelope() const;
+};
+
+// Reads DIR/dataset.yaml (or the yaml file itself) and its CSVs. Throws dem::InputError with one line
+// naming the file and the problem: missing, malformed, a test without points, a negative pressure.
+Dataset read_dataset(const std::string& path);
+
+}  // namespace calibration

@@ -1,0 +1,36 @@
+// The strength objective of Section 4.2 and the failure envelope it compares (Eq. 9).
+#pragma once
+
+#include "dem/parameters.hpp"
+#include "dem/particles.hpp"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace calibration {
+
+// Eq. 9: f = sqrt(sum_i ((sigma_1exp^i - sigma_1sim^i) / sigma_1exp^i)^2) over the n envelope points.
+double envelope_misfit(const std::vector<double>& measured_sigma_1, const std::vector<double>& simulated_sigma_1);
+
+// One test of an envelope at confinement p: its peak sigma_1 (sigma_1 at the peak deviator,
+// summary.json peak_axial_stress_MPa) and what else a report needs.
+struct EnvelopePoint {
+  double confining_pressure = 0.0;  // Pa
+  double peak_sigma_1 = 0.0;        // Pa
+  double E = 0.0, nu = 0.0;         // platen, least squares over 40-60% of the peak
+  double strain_at_peak = 0.0;
+  std::int64_t steps = 0;
+  double wall_s = 0.0;
+  std::string stop_reason;
+};
+
+// A computed failure envelope: one laboratory test (uniaxial at p = 0, triaxial above) per
+// confinement on `packing` with parameters `p`. A pure function of (p, packing, pressures): each
+// test is an independent job, run `jobs` at a time on threads of one engine thread each, so the
+// result does not depend on `jobs`. `progress` (optional) is told each finished test.
+std::vector<EnvelopePoint> computed_envelope(const dem::Parameters& p, const dem::Particles& packing,
+                                             const std::vector<double>& pressures, int jobs,
+                                             const std::function<void(const EnvelopePoint&)>& progress = {});
+
+}  // namespace calibration

@@ -1,0 +1,41 @@
+// DIR/history.jsonl of a calibration: its first line the settings it was started with, then one
+// line per finished evaluation, appended and flushed as it finishes, so a killed calibration loses
+// at most the evaluations that were running. A resumed calibration reads the finished ones back
+// and never runs them again; it refuses a history written with other settings.
+#pragma once
+
+#include "calibration/envelope.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace calibration {
+
+struct Evaluation {
+  int index = 0;
+  std::vector<double> x;             // the parameters, in the order of the settings' names (SI)
+  double objective = 0.0;            // Eq. 9
+  std::vector<EnvelopePoint> points; // each test's result
+  double wall_s = 0.0;
+};
+
+class History {
+public:
+  // Starts DIR/history.jsonl, or with `resume` reads it back (an absent file starts afresh). Throws
+  // dem::InputError if the file exists without `resume`, or if it was written with other settings.
+  History(const std::filesystem::path& file, const nlohmann::json& settings, bool resume);
+  void append(const Evaluation& e);
+  const std::vector<Evaluation>& evaluations() const { return evaluations_; }
+
+private:
+  std::filesystem::path file_;
+  std::vector<Evaluation> evaluations_;
+};
+
+nlohmann::json to_json(const Evaluation& e);
+Evaluation evaluation_from_json(const nlohmann::json& j);
+
+}  // namespace calibration

@@ -1,0 +1,111 @@
+#include "calibration/dataset.hpp"
+
+#include "dem/input.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace calibration {
+
+namespace fs = std::filesystem;
+using dem::InputError;
+
+std::vector<const MeasuredTest*> Dataset::envelope() const {
+  std::vector<const MeasuredTest*> e;
+  for (const MeasuredTest& t : tests)
+    if (t.in_envelope) e.push_back(&t);
+  std::sort(e.begin(), e.end(), [](auto a, auto b) { return a->confining_pressure < b->confining_pressure; });
+  return e;
+}
+
+namespace {
+
+// CSV with '#' comments and a header naming axial_strain and axial_stress_MPa.
+void read_curve(const fs::path& file, MeasuredTest& t, bool deviator) {
+  std::ifstream in(file);
+  if (!in) throw InputError("dataset: cannot read '" + file.string() + "'");
+  std::string line;
+  int strain_col = -1, stress_col = -1, number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (strain_col < 0) {
+      for (int k = 0; k < static_cast<int>(cells.size()); ++k) {
+        if (cells[k] == "axial_strain") strain_col = k;
+        if (cells[k] == "axial_stress_MPa") stress_col = k;
+      }
+      if (strain_col < 0 || stress_col < 0)
+        throw InputError("dataset: '" + file.string() + "' needs a header with axial_strain and axial_stress_MPa");
+      continue;
+    }
+    const int need = std::max(strain_col, stress_col);
+    double e = NAN, s = NAN;
+    try {
+      if (static_cast<int>(cells.size()) > need) {
+        e = std::stod(cells[strain_col]);
+        s = std::stod(cells[stress_col]);
+      }
+    } catch (const std::exception&) {
+    }
+    if (!std::isfinite(e) || !std::isfinite(s))
+      throw InputError("dataset: '" + file.string() + "' line " + std::to_string(number) + ": not two finite numbers");
+    t.axial_strain.push_back(e);
+    t.sigma_1.push_back(s * 1e6 + (deviator ? t.confining_pressure : 0.0));
+  }
+  if (t.sigma_1.size() < 2) throw InputError("dataset: '" + file.string() + "' has fewer than two points");
+  t.peak_sigma_1 = *std::max_element(t.sigma_1.begin(), t.sigma_1.end());
+}
+
+}  // namespace
+
+Dataset read_dataset(const std::string& path_in) {
+  fs::path path(path_in);
+  if (fs::is_directory(path)) path /= "dataset.yaml";
+  if (!fs::exists(path)) throw InputError("dataset: '" + path.string() + "' does not exist");
+  YAML::Node y;
+  try {
+    y = YAML::LoadFile(path.string());
+  } catch (const YAML::Exception& e) {
+    throw InputError("dataset: '" + path.string() + "' is not valid YAML (" + e.msg + ")");
+  }
+  Dataset d;
+  try {
+    d.name = y["name"].as<std::string>();
+    d.rock = y["rock"] ? y["rock"].as<std::string>() : "";
+    d.stress_measure = y["stress_measure"].as<std::string>();
+    if (d.stress_measure != "deviator" && d.stress_measure != "sigma_1")
+      throw InputError("dataset: '" + path.string() + "' stress_measure '" + d.stress_measure +
+                       "': valid deviator | sigma_1");
+    if (!y["tests"] || !y["tests"].IsSequence() || y["tests"].size() == 0)
+      throw InputError("dataset: '" + path.string() + "' lists no tests");
+    for (const YAML::Node& n : y["tests"]) {
+      MeasuredTest t;
+      const double p = n["confining_MPa"].as<double>();
+      if (!std::isfinite(p) || p < 0.0)
+        throw InputError("dataset: '" + path.string() + "' confining_MPa " + std::to_string(p) + ": valid [0, inf)");
+      t.confining_pressure = p * 1e6;
+      t.file = n["file"].as<std::string>();
+      const std::string use = n["use"] ? n["use"].as<std::string>() : "envelope";
+      if (use != "envelope" && use != "excluded")
+        throw InputError("dataset: '" + path.string() + "' use '" + use + "': valid envelope | excluded");
+      t.in_envelope = use == "envelope";
+      read_curve(path.parent_path() / t.file, t, d.stress_measure == "deviator");
+      d.tests.push_back(std::move(t));
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError("dataset: '" + path.string() + "' lacks a key or has a wrong type (" + e.msg +
+                     "; needs name, stress_measure and tests with confining_MPa and file)");
+  }
+  if (d.envelope().empty()) throw InputError("dataset: '" + path.string() + "' has no test with use: envelope");
+  return d;
+}
+
+}  // namespace calibration

@@ -1,0 +1,87 @@
+#include "calibration/history.hpp"
+
+#include "dem/input.hpp"
+
+#include <fstream>
+
+namespace calibration {
+
+using nlohmann::json;
+
+json to_json(const Evaluation& e) {
+  json points = json::array();
+  for (const EnvelopePoint& p : e.points)
+    points.push_back({{"confining_MPa", p.confining_pressure * 1e-6}, {"peak_sigma_1_MPa", p.peak_sigma_1 * 1e-6},
+                      {"E_GPa", p.E * 1e-9}, {"nu", p.nu}, {"strain_at_peak", p.strain_at_peak},
+                      {"steps", p.steps}, {"wall_s", p.wall_s}, {"stop_reason", p.stop_reason}});
+  return {{"evaluation", e.index}, {"x", e.x}, {"objective", e.objective}, {"points", points}, {"wall_s", e.wall_s}};
+}
+
+Evaluation evaluation_from_json(const json& j) {
+  Evaluation e;
+  e.index = j.at("evaluation").get<int>();
+  e.x = j.at("x").get<std::vector<double>>();
+  e.objective = j.at("objective").get<double>();
+  e.wall_s = j.at("wall_s").get<double>();
+  for (const json& p : j.at("points")) {
+    EnvelopePoint q;
+    q.confining_pressure = p.at("confining_MPa").get<double>() * 1e6;
+    q.peak_sigma_1 = p.at("peak_sigma_1_MPa").get<double>() * 1e6;
+    q.E = p.at("E_GPa").get<double>() * 1e9;
+    q.nu = p.at("nu").get<double>();
+    q.strain_at_peak = p.at("strain_at_peak").get<double>();
+    q.steps = p.at("steps").get<std::int64_t>();
+    q.wall_s = p.at("wall_s").get<double>();
+    q.stop_reason = p.at("stop_reason").get<std::string>();
+    e.points.push_back(q);
+  }
+  return e;
+}
+
+History::History(const std::filesystem::path& file, const json& settings, bool resume) : file_(file) {
+  const bool exists = std::filesystem::exists(file);
+  if (exists && !resume)
+    throw dem::InputError("calibrate: '" + file.string() + "' exists; continue it with --resume or give another --out");
+  if (exists) {
+    std::ifstream in(file);
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line)) {
+      ++number;
+      if (line.empty()) continue;
+      json j;
+      try {
+        j = json::parse(line);
+      } catch (const json::exception&) {
+        // A kill while appending can leave a torn last line: it is an evaluation that did not finish.
+        if (in.peek() == EOF) break;
+        throw dem::InputError("calibrate: '" + file.string() + "' line " + std::to_string(number) + " is not JSON");
+      }
+      if (number == 1) {
+        if (!j.contains("settings") || j["settings"] != settings)
+          throw dem::InputError("calibrate: '" + file.string() +
+                                "' was written with other settings (target, stage, bounds, packing, budget); "
+                                "--resume needs the same command");
+        continue;
+      }
+      evaluations_.push_back(evaluation_from_json(j));
+    }
+    // Rewrite without a torn tail so appends start on a fresh line.
+    std::ofstream out(file, std::ios::trunc);
+    out << json{{"settings", settings}}.dump() << "\n";
+    for (const Evaluation& e : evaluations_) out << to_json(e).dump() << "\n";
+  } else {
+    std::ofstream out(file);
+    if (!out) throw dem::InputError("calibrate: cannot write '" + file.string() + "'");
+    out << json{{"settings", settings}}.dump() << "\n";
+  }
+}
+
+void History::append(const Evaluation& e) {
+  std::ofstream out(file_, std::ios::app);
+  out << to_json(e).dump() << "\n";
+  out.flush();
+  evaluations_.push_back(e);
+}
+
+}  // namespace calibration

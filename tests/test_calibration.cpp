@@ -1,0 +1,132 @@
+// Calibration's parts (calibration/): the Eq. 9 objective, the measured dataset, the evaluation
+// history and its resume, and the batch Bayesian optimiser on functions with a known minimum.
+#include "calibration/dataset.hpp"
+#include "calibration/envelope.hpp"
+#include "calibration/gp_optimizer.hpp"
+#include "calibration/history.hpp"
+#include "dem/input.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+using namespace calibration;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("rockdem_calibration_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+}  // namespace
+
+// Eq. 9 on two points: relative errors +10% and -10% give sqrt(0.01 + 0.01).
+TEST(Calibration, Eq9IsTheRootSumOfSquaredRelativeErrors) {
+  EXPECT_NEAR(envelope_misfit({100e6, 200e6}, {110e6, 180e6}), std::sqrt(0.02), 1e-15);
+  EXPECT_EQ(envelope_misfit({100e6}, {100e6}), 0.0);
+  EXPECT_THROW(envelope_misfit({1.0}, {1.0, 2.0}), std::invalid_argument);
+}
+
+// The committed LdB dataset: 8 curves, the envelope of the 6 at 0-30 MPa (p = 40 and 60 excluded),
+// the ordinate a deviator so that sigma_1 = peak + p (488.8 + 30 MPa at p = 30).
+TEST(Calibration, ReadsTheLdbDatasetWithItsTreatment) {
+  const Dataset d = read_dataset(ROCKDEM_SOURCE_DIR "/data/ldb_granite_martin1997");
+  EXPECT_EQ(d.name, "ldb_granite_martin1997");
+  EXPECT_EQ(d.stress_measure, "deviator");
+  ASSERT_EQ(d.tests.size(), 8u);
+  const auto env = d.envelope();
+  ASSERT_EQ(env.size(), 6u);
+  const double pressures[] = {0, 4, 10, 15, 20, 30};
+  for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(env[i]->confining_pressure, pressures[i] * 1e6);
+  EXPECT_NEAR(env[0]->peak_sigma_1, 183.5e6, 0.05e6);
+  EXPECT_NEAR(env[5]->peak_sigma_1, 518.8e6, 0.05e6);
+  EXPECT_EQ(env[5]->axial_strain.size(), env[5]->sigma_1.size());
+}
+
+TEST(Calibration, BadDatasetsGiveOneLineErrors) {
+  const fs::path d = scratch("dataset");
+  EXPECT_THROW(read_dataset((d / "none").string()), dem::InputError);
+  std::ofstream(d / "dataset.yaml") << "name: x\nstress_measure: stress\ntests:\n  - {confining_MPa: 0, file: a.csv}\n";
+  std::ofstream(d / "a.csv") << "axial_strain,axial_stress_MPa\n0,0\n0.001,50\n";
+  try {
+    read_dataset(d.string());
+    FAIL() << "an unknown stress measure was accepted";
+  } catch (const dem::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("valid deviator | sigma_1"), std::string::npos) << e.what();
+  }
+  std::ofstream(d / "dataset.yaml") << "name: x\nstress_measure: sigma_1\ntests:\n  - {confining_MPa: 0, file: a.csv}\n";
+  EXPECT_EQ(read_dataset(d.string()).tests.at(0).peak_sigma_1, 50e6);
+  std::ofstream(d / "a.csv") << "axial_strain,axial_stress_MPa\n0,0\n0.001,nan\n";
+  EXPECT_THROW(read_dataset(d.string()), dem::InputError);
+  std::ofstream(d / "dataset.yaml") << "name: x\nstress_measure: sigma_1\ntests:\n  - {confining_MPa: -5, file: a.csv}\n";
+  EXPECT_THROW(read_dataset(d.string()), dem::InputError);
+  std::ofstream(d / "dataset.yaml") << "name: [x\n";
+  EXPECT_THROW(read_dataset(d.string()), dem::InputError);
+}
+
+// The history: appended evaluations come back on --resume exactly; without --resume an existing
+// history is never overwritten; other settings are refused; a torn last line (a kill while
+// appending) is an evaluation that did not finish.
+TEST(Calibration, HistoryResumesAndRefusesOtherSettings) {
+  const fs::path d = scratch("history");
+  const nlohmann::json settings = {{"target", "x"}, {"budget", 10}};
+  Evaluation e;
+  e.x = {429e6, 1.1868, 34.2e6};
+  e.objective = 0.1234567890123456789;
+  e.points.push_back({0.0, 110.8e6, 86.1e9, 0.292, 0.0041, 60000, 12.5, "post_peak"});
+  {
+    History h(d / "history.jsonl", settings, false);
+    h.append(e);
+    e.index = 1;
+    e.x[0] = 500e6;
+    h.append(e);
+  }
+  EXPECT_THROW(History(d / "history.jsonl", settings, false), dem::InputError);
+  EXPECT_THROW(History(d / "history.jsonl", {{"target", "y"}}, true), dem::InputError);
+  std::ofstream(d / "history.jsonl", std::ios::app) << "{\"evaluation\": 2, \"x\": [1,";
+  History h(d / "history.jsonl", settings, true);
+  ASSERT_EQ(h.evaluations().size(), 2u);
+  EXPECT_EQ(h.evaluations()[1].x, e.x);
+  EXPECT_EQ(h.evaluations()[1].objective, e.objective);
+  EXPECT_EQ(h.evaluations()[0].points.at(0).peak_sigma_1, 110.8e6);
+  EXPECT_EQ(h.evaluations()[0].points.at(0).stop_reason, "post_peak");
+}
+
+// On a smooth bowl in 3 dimensions with its minimum inside the box, 8 space-filling points and 12
+// proposed in batches of 2 come within 0.05 of the minimiser in unit-cube distance (20 uniform
+// random points do with probability 1%) and at least halve the start design's best distance
+// (measured: 0.091 -> 0.040; the second point of each batch explores a corner); the proposals
+// repeat exactly.
+TEST(Calibration, GpOptimizerFindsTheMinimumOfABowl) {
+  const Point lo{20e6, 0.0, 5e6}, hi{1000e6, 1.4, 100e6};
+  const Point target{400e6, 1.0, 30e6};
+  auto f = [&](const Point& x) {
+    double s = 0.0;
+    for (int k = 0; k < 3; ++k) s += std::pow((x[k] - target[k]) / (hi[k] - lo[k]), 2);
+    return s;
+  };
+  const GpOptimizer opt(lo, hi, 7);
+  std::vector<Point> x = opt.space_filling(8);
+  std::vector<double> y;
+  for (const Point& p : x) y.push_back(f(p));
+  const double start_best = *std::min_element(y.begin(), y.end());
+  for (int round = 0; round < 6; ++round) {
+    const std::vector<Point> next = opt.propose(x, y, 2);
+    ASSERT_EQ(next.size(), 2u);
+    EXPECT_EQ(next, opt.propose(x, y, 2));  // deterministic in (data, seed)
+    for (const Point& p : next) {
+      for (int k = 0; k < 3; ++k) EXPECT_TRUE(p[k] >= lo[k] && p[k] <= hi[k]);
+      x.push_back(p);
+      y.push_back(f(p));
+    }
+  }
+  const std::size_t best = std::min_element(y.begin(), y.end()) - y.begin();
+  std::printf("GP: start best %.4g, after 12 proposals %.4g\n", start_best, y[best]);
+  EXPECT_LT(std::sqrt(y[best]), 0.5 * std::sqrt(start_best));
+  EXPECT_LT(std::sqrt(y[best]), 0.05);
+  EXPECT_THROW(GpOptimizer({1.0}, {0.5}, 1), std::invalid_argument);
+}
