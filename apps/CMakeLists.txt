@@ -1,2 +1,3 @@
 add_subdirectory(rockdem)
 add_subdirectory(verify)
+add_subdirectory(calibrate)

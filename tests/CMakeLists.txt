@@ -10,8 +10,9 @@ target_compile_definitions(unit_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOUR
 set(test_env "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${test_env}")
 
-add_executable(integration_tests test_uniaxial.cpp test_laboratory.cpp test_checkpoint.cpp test_effects.cpp)
-target_link_libraries(integration_tests PRIVATE dem_io verification GTest::gtest_main)
+add_executable(integration_tests test_uniaxial.cpp test_laboratory.cpp test_checkpoint.cpp test_effects.cpp
+                                 test_calibration_run.cpp)
+target_link_libraries(integration_tests PRIVATE dem_io verification calibration GTest::gtest_main)
 gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration ENVIRONMENT "${test_env}")
 
 # The command line: bad input gives a one-line error and a non-zero exit, and leaves no summary.

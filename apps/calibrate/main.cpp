@@ -1,0 +1,160 @@
+// calibrate: the micro parameters that make the model reproduce a measured rock (Section 4).
+//   calibrate --target DATASET --out DIR [--stage strength] [--budget N] [--batch Q] [--jobs J]
+//             [--resume] [--quick] [--set key=value]... [--packing FILE]
+// Strength (Section 4.2): c, phi and T minimising Eq. 9 over the target's envelope (its tests with
+// use: envelope), the other parameters from the input (defaults: the paper's). Every evaluation is
+// appended to DIR/history.jsonl as it finishes; --resume continues a killed calibration without
+// running a finished evaluation again. DIR/result.json holds the best point.
+#include "calibration/dataset.hpp"
+#include "calibration/history.hpp"
+#include "calibration/strength_calibration.hpp"
+#include "dem/input.hpp"
+#include "dem/packing.hpp"
+#include "dem/run_summary.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+namespace fs = std::filesystem;
+using calibration::Evaluation;
+
+namespace {
+
+std::vector<double> pair_of(const std::vector<double>& v, const std::string& what) {
+  if (v.size() != 2 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !(v[1] > v[0]))
+    throw dem::InputError("calibrate: " + what + " needs two numbers lo,hi with lo < hi");
+  return v;
+}
+
+std::string describe(const calibration::Point& x) {
+  std::ostringstream os;
+  os << std::setprecision(4) << "c " << x[0] * 1e-6 << " MPa, phi " << x[1] * 180.0 / M_PI << " deg, T " << x[2] * 1e-6
+     << " MPa";
+  return os.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"calibrate: micro strength parameters (c, phi, T) of the bonded-sphere model from a measured "
+               "failure envelope (Wang & Tonon 2009, Section 4.2, Eq. 9)"};
+  std::string target, out = "calibration-out", stage = "strength", packing_file;
+  std::vector<std::string> overrides;
+  int budget = 40, batch = 2, jobs = 0, design = 8;
+  bool resume = false, quick = false;
+  double tolerance = 0.05;
+  std::vector<double> c_range{20, 1000}, phi_range{0, 80}, t_range{5, 100};
+  app.add_option("--target", target, "dataset directory or its dataset.yaml (data/<name>)")->required();
+  app.add_option("--out,-o", out, "output directory (history.jsonl, result.json, packing.csv)")->capture_default_str();
+  app.add_option("--stage", stage, "strength (elastic: not yet; see the README)")->check(CLI::IsMember({"strength", "elastic", "all"}));
+  app.add_option("--budget", budget, "envelopes at most")->check(CLI::Range(1, 100000))->capture_default_str();
+  app.add_option("--start-design", design, "space-filling envelopes before the first proposal")->check(CLI::Range(1, 1000))->capture_default_str();
+  app.add_option("--batch", batch, "points proposed at once")->check(CLI::Range(1, 64))->capture_default_str();
+  app.add_option("--jobs", jobs, "tests at once (default: the number of cores)")->check(CLI::Range(1, 1024));
+  app.add_option("--tolerance", tolerance, "Eq. 9 value that ends the search (the paper: 0.05)")->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  app.add_option("--c-MPa", c_range, "bounds of the cohesion c: lo,hi")->delimiter(',')->expected(2);
+  app.add_option("--phi-deg", phi_range, "bounds of the friction angle phi: lo,hi")->delimiter(',')->expected(2);
+  app.add_option("--T-MPa", t_range, "bounds of the tensile strength T: lo,hi")->delimiter(',')->expected(2);
+  app.add_option("--set", overrides, "an input key for every test: section.key=value (repeatable)");
+  app.add_option("--packing", packing_file, "the packing CSV to calibrate on (default: made from the input)")->check(CLI::ExistingFile);
+  app.add_flag("--resume", resume, "continue the calibration in --out from its history.jsonl");
+  app.add_flag("--quick", quick, "the 300-sphere specimen of the tests (minutes, not hours)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (stage != "strength")
+      throw dem::InputError("calibrate: --stage " + stage + " is not implemented yet (only strength); the deformability "
+                            "inversion is verify --suite elastic's Liao fit");
+    pair_of(c_range, "--c-MPa");
+    pair_of(phi_range, "--phi-deg");
+    pair_of(t_range, "--T-MPa");
+    if (c_range[0] <= 0.0 || phi_range[0] < 0.0 || phi_range[1] >= 90.0 || t_range[0] <= 0.0)
+      throw dem::InputError("calibrate: bounds must keep c > 0, 0 <= phi < 90 deg, T > 0");
+    const calibration::Dataset data = calibration::read_dataset(target);
+    if (quick) {
+      overrides.insert(overrides.begin(), {"specimen.particles=300", "specimen.diameter_mm=8", "specimen.height_mm=16",
+                                           "specimen.porosity=0.44", "specimen.max_overlap_ratio=0.08"});
+    }
+    const dem::Parameters base = dem::read_parameters("", overrides);
+    const fs::path dir(out);
+    fs::create_directories(dir);
+    dem::Particles packing;
+    const fs::path saved = dir / "packing.csv";
+    if (!packing_file.empty()) {
+      packing = dem::load_packing(packing_file);
+    } else if (resume && fs::exists(saved)) {
+      packing = dem::load_packing(saved.string());
+    } else {
+      packing = dem::make_specimen(base, nullptr, [](const std::string& m) { std::cerr << m << "\n"; });
+    }
+    if (!fs::exists(saved) || !packing_file.empty()) dem::save_packing(saved.string(), packing, base.specimen);
+
+    calibration::StrengthCalibrationSettings s;
+    s.target = data.name;
+    for (const calibration::MeasuredTest* t : data.envelope()) {
+      s.pressures.push_back(t->confining_pressure);
+      s.measured_sigma_1.push_back(t->peak_sigma_1);
+    }
+    s.lower = {c_range[0] * 1e6, phi_range[0] * M_PI / 180.0, t_range[0] * 1e6};
+    s.upper = {c_range[1] * 1e6, phi_range[1] * M_PI / 180.0, t_range[1] * 1e6};
+    s.budget = budget;
+    s.start_design = design;
+    s.batch = batch;
+    s.tolerance = tolerance;
+    s.base = base;
+    s.packing_fingerprint = calibration::packing_fingerprint(packing);
+    s.extra = {{"overrides", overrides}, {"quick", quick}};
+    if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+
+    calibration::History history(dir / "history.jsonl", s.as_json(), resume);
+    if (!history.evaluations().empty())
+      std::cerr << "resuming: " << history.evaluations().size() << " evaluations in " << (dir / "history.jsonl").string()
+                << "\n";
+    std::cerr << "calibrate: " << data.name << ", " << s.pressures.size() << " confinements, " << packing.size()
+              << " spheres, budget " << budget << " envelopes, " << jobs << " jobs\n";
+    const auto t0 = std::chrono::steady_clock::now();
+    int done_here = 0;
+    const std::size_t already = history.evaluations().size();
+    auto progress = [&](const Evaluation& e, const Evaluation& best) {
+      ++done_here;
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double eta = elapsed / done_here * (budget - static_cast<int>(already) - done_here);
+      std::cerr << std::setprecision(4) << "evaluation " << e.index + 1 << "/" << budget << ": " << describe(e.x)
+                << " -> Eq. 9 " << e.objective << " (" << std::setprecision(3) << e.wall_s << " s); best "
+                << std::setprecision(4) << best.objective << " at evaluation " << best.index + 1 << "; ETA "
+                << std::setprecision(3) << eta << " s (upper bound)\n";
+    };
+    const calibration::StrengthCalibrationOutcome r = calibration::calibrate_strength(s, packing, history, jobs, progress);
+    nlohmann::json points = calibration::to_json(r.best)["points"];
+    dem::write_json_file(dir / "result.json",
+                         {{"target", data.name},
+                          {"stage", "strength"},
+                          {"best", {{"c_MPa", r.best.x[0] * 1e-6}, {"phi_deg", r.best.x[1] * 180.0 / M_PI},
+                                    {"T_MPa", r.best.x[2] * 1e-6}, {"objective_eq9", r.best.objective},
+                                    {"evaluation", r.best.index}, {"points", points}}},
+                          {"evaluations", r.evaluations},
+                          {"converged", r.converged},
+                          {"tolerance", tolerance},
+                          {"settings", s.as_json()}});
+    std::cout << "best: " << describe(r.best.x) << ", Eq. 9 = " << r.best.objective << " after " << r.evaluations
+              << " envelopes (" << (r.converged ? "within" : "NOT within") << " the tolerance " << tolerance << ")\n"
+              << "wrote " << (dir / "result.json").string() << "\n";
+    return r.converged ? 0 : 4;
+  } catch (const dem::InputError& e) {
+    std::cerr << "calibrate: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "calibrate: " << e.what() << "\n";
+    return 1;
+  }
+}

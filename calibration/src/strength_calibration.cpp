@@ -1,0 +1,116 @@
+#include "calibration/strength_calibration.hpp"
+
+#include "dem/input.hpp"
+
+#include <chrono>
+#include <cstring>
+#include <sstream>
+
+namespace calibration {
+
+nlohmann::json StrengthCalibrationSettings::as_json() const {
+  return {{"stage", "strength"},
+          {"target", target},
+          {"pressures_Pa", pressures},
+          {"measured_sigma_1_Pa", measured_sigma_1},
+          {"lower", lower},
+          {"upper", upper},
+          {"parameters", {"c_Pa", "phi_rad", "T_Pa"}},
+          {"budget", budget},
+          {"start_design", start_design},
+          {"batch", batch},
+          {"tolerance", tolerance},
+          {"seed", seed},
+          {"base_parameters", nlohmann::json::parse(dem::parameters_as_json(base))},
+          {"packing", packing_fingerprint},
+          {"extra", extra}};
+}
+
+dem::Parameters with_strength(const dem::Parameters& base, const Point& x) {
+  dem::Parameters p = base;
+  p.contact.cohesion = x[0];
+  p.contact.friction_angle = x[1];
+  p.contact.tensile_strength = x[2];
+  return p;
+}
+
+std::string packing_fingerprint(const dem::Particles& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](double v) {
+    unsigned char b[sizeof v];
+    std::memcpy(b, &v, sizeof v);
+    for (unsigned char c : b) h = (h ^ c) * 1099511628211ull;
+  };
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    mix(s.position[i].x());
+    mix(s.position[i].y());
+    mix(s.position[i].z());
+    mix(s.radius[i]);
+  }
+  std::ostringstream os;
+  os << s.size() << " spheres, fnv1a " << std::hex << h;
+  return os.str();
+}
+
+StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings& s, const dem::Particles& packing,
+                                              History& history, int jobs,
+                                              const std::function<void(const Evaluation&, const Evaluation&)>& progress) {
+  if (s.budget < s.start_design)
+    throw dem::InputError("calibrate: --budget " + std::to_string(s.budget) + " is below the start design of " +
+                          std::to_string(s.start_design) + " envelopes");
+  const GpOptimizer optimiser(s.lower, s.upper, s.seed);
+  const std::vector<Point> design = optimiser.space_filling(s.start_design);
+  StrengthCalibrationOutcome out;
+  auto best_of = [&] {
+    const auto& e = history.evaluations();
+    std::size_t b = 0;
+    for (std::size_t i = 1; i < e.size(); ++i)
+      if (e[i].objective < e[b].objective) b = i;
+    return e[b];
+  };
+  int start = 0;
+  while (start < s.budget) {
+    // The batch beginning at evaluation `start`: from the design, or proposed from what came before.
+    std::vector<Point> batch;
+    if (start < s.start_design) {
+      batch.assign(design.begin() + start, design.end());
+    } else {
+      if (best_of().objective <= s.tolerance) break;
+      std::vector<Point> x;
+      std::vector<double> f;
+      for (int i = 0; i < start; ++i) {
+        x.push_back(history.evaluations()[i].x);
+        f.push_back(history.evaluations()[i].objective);
+      }
+      batch = optimiser.propose(x, f, std::min(s.batch, s.budget - start));
+    }
+    for (std::size_t b = 0; b < batch.size(); ++b) {
+      const int index = start + static_cast<int>(b);
+      if (index < static_cast<int>(history.evaluations().size())) {
+        if (history.evaluations()[index].x != batch[b])
+          throw dem::InputError("calibrate: the history's evaluation " + std::to_string(index) +
+                                " is not the point this calibration proposes there; it was not written by this program "
+                                "with these settings");
+        continue;  // finished before the kill: not run again
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      Evaluation e;
+      e.index = index;
+      e.x = batch[b];
+      e.points = computed_envelope(with_strength(s.base, e.x), packing, s.pressures, jobs);
+      std::vector<double> simulated;
+      for (const EnvelopePoint& p : e.points) simulated.push_back(p.peak_sigma_1);
+      e.objective = envelope_misfit(s.measured_sigma_1, simulated);
+      e.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      history.append(e);
+      if (progress) progress(e, best_of());
+    }
+    start += static_cast<int>(batch.size());
+  }
+  out.best = best_of();
+  out.evaluations = static_cast<int>(history.evaluations().size());
+  out.converged = out.best.objective <= s.tolerance;
+  return out;
+}
+
+}  // namespace calibration
