@@ -39,6 +39,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 find_package(GTest REQUIRED)
+find_package(NLopt 2.7 REQUIRED)
 
 enable_testing()
 

@@ -8,4 +8,4 @@ add_library(calibration
   src/strength_calibration.cpp
 )
 target_include_directories(calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(calibration PUBLIC dem_io)
+target_link_libraries(calibration PUBLIC dem_io PRIVATE NLopt::nlopt)

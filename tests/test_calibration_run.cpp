@@ -30,18 +30,19 @@ StrengthCalibrationSettings small_calibration() {
 }
 }  // namespace
 
+namespace {
+
 // The uninterrupted run (2 jobs) against one killed after its first evaluation, mid-way through
 // appending the second (a torn line), and resumed with 1 job: the same points, objectives and
 // peaks, bit for bit; the resumed run computes only the evaluations the history lacked.
-TEST(CalibrationRun, ResumedCalibrationGivesTheUninterruptedHistory) {
-  const StrengthCalibrationSettings s = small_calibration();
-  const fs::path dir = fs::temp_directory_path() / "rockdem_calibration_run";
+void check_resume(const StrengthCalibrationSettings& s) {
+  const fs::path dir = fs::temp_directory_path() / ("rockdem_calibration_run_" + s.optimizer);
   fs::remove_all(dir);
   fs::create_directories(dir / "full");
   fs::create_directories(dir / "killed");
   History full(dir / "full" / "history.jsonl", s.as_json(), false);
   const StrengthCalibrationOutcome a = calibrate_strength(s, test_support::small_packing(), full, 2);
-  ASSERT_EQ(a.evaluations, 4);
+  ASSERT_EQ(a.evaluations, s.budget);
   {  // the killed run's file: the settings line, the first evaluation, half of the second
     std::ifstream in(dir / "full" / "history.jsonl");
     std::ofstream killed(dir / "killed" / "history.jsonl");
@@ -58,9 +59,9 @@ TEST(CalibrationRun, ResumedCalibrationGivesTheUninterruptedHistory) {
   int computed = 0;
   const StrengthCalibrationOutcome b =
       calibrate_strength(s, test_support::small_packing(), resumed, 1, [&](const Evaluation&, const Evaluation&) { ++computed; });
-  EXPECT_EQ(computed, 3);
-  ASSERT_EQ(b.evaluations, 4);
-  for (int i = 0; i < 4; ++i) {
+  EXPECT_EQ(computed, s.budget - 1);
+  ASSERT_EQ(b.evaluations, s.budget);
+  for (int i = 0; i < s.budget; ++i) {
     const Evaluation &x = full.evaluations()[i], &y = resumed.evaluations()[i];
     EXPECT_EQ(x.x, y.x) << i;
     EXPECT_EQ(x.objective, y.objective) << i;
@@ -69,10 +70,23 @@ TEST(CalibrationRun, ResumedCalibrationGivesTheUninterruptedHistory) {
     EXPECT_GT(x.points[0].peak_sigma_1, 0.0);
   }
   EXPECT_EQ(a.best.index, b.best.index);
-  // The proposals after the design are the optimiser's, inside the box.
-  for (int k = 0; k < 3; ++k) EXPECT_TRUE(full.evaluations()[3].x[k] >= s.lower[k] && full.evaluations()[3].x[k] <= s.upper[k]);
+  // The proposals are the optimiser's, inside the box.
+  for (const Evaluation& e : full.evaluations())
+    for (int k = 0; k < 3; ++k) EXPECT_TRUE(e.x[k] >= s.lower[k] && e.x[k] <= s.upper[k]);
   // Another budget is another calibration: its history is refused.
   StrengthCalibrationSettings other = s;
-  other.budget = 5;
+  other.budget = s.budget + 1;
   EXPECT_THROW(History(dir / "full" / "history.jsonl", other.as_json(), true), dem::InputError);
+}
+
+}  // namespace
+
+TEST(CalibrationRun, ResumedCalibrationGivesTheUninterruptedHistory) { check_resume(small_calibration()); }
+
+// The NLopt baseline (DIRECT-L) resumes the same way: it is replayed on the history's values.
+TEST(CalibrationRun, ResumedNloptBaselineGivesTheUninterruptedHistory) {
+  StrengthCalibrationSettings s = small_calibration();
+  s.optimizer = "direct-l";
+  s.budget = 3;
+  check_resume(s);
 }

@@ -1,6 +1,6 @@
 // calibrate: the micro parameters that make the model reproduce a measured rock (Section 4).
 //   calibrate --target DATASET --out DIR [--stage strength] [--budget N] [--batch Q] [--jobs J]
-//             [--resume] [--quick] [--set key=value]... [--packing FILE]
+//             [--optimizer gp|direct-l|crs2] [--resume] [--quick] [--set key=value]... [--packing FILE]
 // Strength (Section 4.2): c, phi and T minimising Eq. 9 over the target's envelope (its tests with
 // use: envelope), the other parameters from the input (defaults: the paper's). Every evaluation is
 // appended to DIR/history.jsonl as it finishes; --resume continues a killed calibration without
@@ -45,7 +45,7 @@ std::string describe(const calibration::Point& x) {
 int main(int argc, char** argv) {
   CLI::App app{"calibrate: micro strength parameters (c, phi, T) of the bonded-sphere model from a measured "
                "failure envelope (Wang & Tonon 2009, Section 4.2, Eq. 9)"};
-  std::string target, out = "calibration-out", stage = "strength", packing_file;
+  std::string target, out = "calibration-out", stage = "strength", packing_file, optimizer = "gp";
   std::vector<std::string> overrides;
   int budget = 40, batch = 2, jobs = 0, design = 8;
   bool resume = false, quick = false;
@@ -56,6 +56,8 @@ int main(int argc, char** argv) {
   app.add_option("--stage", stage, "strength (elastic: not yet; see the README)")->check(CLI::IsMember({"strength", "elastic", "all"}));
   app.add_option("--budget", budget, "envelopes at most")->check(CLI::Range(1, 100000))->capture_default_str();
   app.add_option("--start-design", design, "space-filling envelopes before the first proposal")->check(CLI::Range(1, 1000))->capture_default_str();
+  app.add_option("--optimizer", optimizer, "gp (batch Bayesian, on Eigen) or the NLopt baselines direct-l, crs2")
+      ->check(CLI::IsMember({"gp", "direct-l", "crs2"}))->capture_default_str();
   app.add_option("--batch", batch, "points proposed at once")->check(CLI::Range(1, 64))->capture_default_str();
   app.add_option("--jobs", jobs, "tests at once (default: the number of cores)")->check(CLI::Range(1, 1024));
   app.add_option("--tolerance", tolerance, "Eq. 9 value that ends the search (the paper: 0.05)")->check(CLI::Range(0.0, 10.0))->capture_default_str();
@@ -111,6 +113,7 @@ int main(int argc, char** argv) {
     s.start_design = design;
     s.batch = batch;
     s.tolerance = tolerance;
+    s.optimizer = optimizer;
     s.base = base;
     s.packing_fingerprint = calibration::packing_fingerprint(packing);
     s.extra = {{"overrides", overrides}, {"quick", quick}};

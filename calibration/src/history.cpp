@@ -8,11 +8,13 @@ namespace calibration {
 
 using nlohmann::json;
 
+// SI values: a history read back holds the very doubles that were written (a scaled value would
+// not round-trip bit for bit).
 json to_json(const Evaluation& e) {
   json points = json::array();
   for (const EnvelopePoint& p : e.points)
-    points.push_back({{"confining_MPa", p.confining_pressure * 1e-6}, {"peak_sigma_1_MPa", p.peak_sigma_1 * 1e-6},
-                      {"E_GPa", p.E * 1e-9}, {"nu", p.nu}, {"strain_at_peak", p.strain_at_peak},
+    points.push_back({{"confining_Pa", p.confining_pressure}, {"peak_sigma_1_Pa", p.peak_sigma_1},
+                      {"E_Pa", p.E}, {"nu", p.nu}, {"strain_at_peak", p.strain_at_peak},
                       {"steps", p.steps}, {"wall_s", p.wall_s}, {"stop_reason", p.stop_reason}});
   return {{"evaluation", e.index}, {"x", e.x}, {"objective", e.objective}, {"points", points}, {"wall_s", e.wall_s}};
 }
@@ -25,9 +27,9 @@ Evaluation evaluation_from_json(const json& j) {
   e.wall_s = j.at("wall_s").get<double>();
   for (const json& p : j.at("points")) {
     EnvelopePoint q;
-    q.confining_pressure = p.at("confining_MPa").get<double>() * 1e6;
-    q.peak_sigma_1 = p.at("peak_sigma_1_MPa").get<double>() * 1e6;
-    q.E = p.at("E_GPa").get<double>() * 1e9;
+    q.confining_pressure = p.at("confining_Pa").get<double>();
+    q.peak_sigma_1 = p.at("peak_sigma_1_Pa").get<double>();
+    q.E = p.at("E_Pa").get<double>();
     q.nu = p.at("nu").get<double>();
     q.strain_at_peak = p.at("strain_at_peak").get<double>();
     q.steps = p.at("steps").get<std::int64_t>();

@@ -1,9 +1,10 @@
 // Section 4.2: the micro strength parameters X = [c, phi, T] that minimise Eq. 9 between the
 // target's envelope and the one the model computes on a packing, X in the box [U, V].
-// Evaluations come as a space-filling start design, then batches the Gaussian-process optimiser
-// proposes (calibration/gp_optimizer.hpp); which X is evaluated k-th depends only on the
-// evaluations before its batch, so a resumed calibration replays its history and goes on exactly
-// as an uninterrupted one. It stops when Eq. 9 is within the tolerance (the paper's 5%) or the
+// With optimizer "gp" (the default) evaluations come as a space-filling start design, then batches
+// the Gaussian-process optimiser proposes (calibration/gp_optimizer.hpp); with "direct-l" or
+// "crs2" they come one at a time from NLopt's DIRECT-L or CRS2-LM (the packaged baselines). Which X
+// is evaluated k-th depends only on the evaluations before it (and the seed), so a resumed
+// calibration replays its history and goes on exactly as an uninterrupted one. It stops when Eq. 9 is within the tolerance (the paper's 5%) or the
 // budget of envelopes is spent.
 #pragma once
 
@@ -30,6 +31,7 @@ struct StrengthCalibrationSettings {
   int start_design = 8;                 // space-filling points before the first proposal
   int batch = 2;                        // points proposed at once
   double tolerance = 0.05;              // Eq. 9 value that ends the search
+  std::string optimizer = "gp";         // gp | direct-l | crs2
   std::uint64_t seed = 1;
   dem::Parameters base;                 // every other parameter
   std::string packing_fingerprint;      // of the packing the envelopes are computed on
