@@ -5,7 +5,8 @@ add_library(calibration
   src/envelope.cpp
   src/gp_optimizer.cpp
   src/history.cpp
+  src/report.cpp
   src/strength_calibration.cpp
 )
 target_include_directories(calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(calibration PUBLIC dem_io PRIVATE NLopt::nlopt)
+target_link_libraries(calibration PUBLIC dem_io PRIVATE NLopt::nlopt verification)

@@ -4,6 +4,7 @@
 #include "calibration/envelope.hpp"
 #include "calibration/gp_optimizer.hpp"
 #include "calibration/history.hpp"
+#include "calibration/report.hpp"
 #include "dem/input.hpp"
 
 #include <gtest/gtest.h>
@@ -129,4 +130,14 @@ TEST(Calibration, GpOptimizerFindsTheMinimumOfABowl) {
   EXPECT_LT(std::sqrt(y[best]), 0.5 * std::sqrt(start_best));
   EXPECT_LT(std::sqrt(y[best]), 0.05);
   EXPECT_THROW(GpOptimizer({1.0}, {0.5}, 1), std::invalid_argument);
+}
+
+// A best point within 1% of the box's width from a bound is reported as on it.
+TEST(Calibration, BestPointsOnTheBoxAreReported) {
+  StrengthCalibrationSettings s;
+  EXPECT_TRUE(parameters_on_bounds(s, {500e6, 1.0, 50e6}).empty());
+  const auto b = parameters_on_bounds(s, {1000e6, 1.0, 5.5e6});
+  ASSERT_EQ(b.size(), 2u);
+  EXPECT_EQ(b[0], "c at its upper bound 1000 MPa");
+  EXPECT_EQ(b[1], "T at its lower bound 5 MPa");
 }

@@ -7,6 +7,7 @@
 // running a finished evaluation again. DIR/result.json holds the best point.
 #include "calibration/dataset.hpp"
 #include "calibration/history.hpp"
+#include "calibration/report.hpp"
 #include "calibration/strength_calibration.hpp"
 #include "dem/input.hpp"
 #include "dem/packing.hpp"
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
   bool resume = false, quick = false;
   double tolerance = 0.05;
   std::vector<double> c_range{20, 1000}, phi_range{0, 80}, t_range{5, 100};
-  app.add_option("--target", target, "dataset directory or its dataset.yaml (data/<name>)")->required();
+  app.add_option("--target", target, "dataset directory or its dataset.yaml (data/<name>)");
   app.add_option("--out,-o", out, "output directory (history.jsonl, result.json, packing.csv)")->capture_default_str();
   app.add_option("--stage", stage, "strength (elastic: not yet; see the README)")->check(CLI::IsMember({"strength", "elastic", "all"}));
   app.add_option("--budget", budget, "envelopes at most")->check(CLI::Range(1, 100000))->capture_default_str();
@@ -66,6 +67,12 @@ int main(int argc, char** argv) {
   app.add_option("--T-MPa", t_range, "bounds of the tensile strength T: lo,hi")->delimiter(',')->expected(2);
   app.add_option("--set", overrides, "an input key for every test: section.key=value (repeatable)");
   app.add_option("--packing", packing_file, "the packing CSV to calibrate on (default: made from the input)")->check(CLI::ExistingFile);
+  std::string make_target;
+  std::vector<double> target_pressures{0, 4, 10, 15, 20, 30};
+  app.add_option("--make-target", make_target,
+                 "instead of calibrating, write a dataset into DIR: the envelope the model computes with the input's "
+                 "parameters (--set) at --pressures-MPa, a target with known answers");
+  app.add_option("--pressures-MPa", target_pressures, "confinements of --make-target")->delimiter(',');
   app.add_flag("--resume", resume, "continue the calibration in --out from its history.jsonl");
   app.add_flag("--quick", quick, "the 300-sphere specimen of the tests (minutes, not hours)");
   try {
@@ -77,12 +84,13 @@ int main(int argc, char** argv) {
     if (stage != "strength")
       throw dem::InputError("calibrate: --stage " + stage + " is not implemented yet (only strength); the deformability "
                             "inversion is verify --suite elastic's Liao fit");
+    if (target.empty() == make_target.empty())
+      throw dem::InputError("calibrate: give --target DATASET (calibrate) or --make-target DIR (write a dataset)");
     pair_of(c_range, "--c-MPa");
     pair_of(phi_range, "--phi-deg");
     pair_of(t_range, "--T-MPa");
     if (c_range[0] <= 0.0 || phi_range[0] < 0.0 || phi_range[1] >= 90.0 || t_range[0] <= 0.0)
       throw dem::InputError("calibrate: bounds must keep c > 0, 0 <= phi < 90 deg, T > 0");
-    const calibration::Dataset data = calibration::read_dataset(target);
     if (quick) {
       overrides.insert(overrides.begin(), {"specimen.particles=300", "specimen.diameter_mm=8", "specimen.height_mm=16",
                                            "specimen.porosity=0.44", "specimen.max_overlap_ratio=0.08"});
@@ -92,14 +100,36 @@ int main(int argc, char** argv) {
     fs::create_directories(dir);
     dem::Particles packing;
     const fs::path saved = dir / "packing.csv";
+    // A saved packing through make_specimen, which also gives the spheres their masses.
+    auto from_file = [&](const std::string& file) {
+      dem::Parameters q = base;
+      q.specimen.file = file;
+      return dem::make_specimen(q);
+    };
     if (!packing_file.empty()) {
-      packing = dem::load_packing(packing_file);
+      packing = from_file(packing_file);
     } else if (resume && fs::exists(saved)) {
-      packing = dem::load_packing(saved.string());
+      packing = from_file(saved.string());
     } else {
       packing = dem::make_specimen(base, nullptr, [](const std::string& m) { std::cerr << m << "\n"; });
     }
     if (!fs::exists(saved) || !packing_file.empty()) dem::save_packing(saved.string(), packing, base.specimen);
+    if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (!make_target.empty()) {
+      std::vector<double> pressures;
+      for (double p : target_pressures) {
+        if (!(p >= 0.0)) throw dem::InputError("calibrate: --pressures-MPa must be >= 0");
+        pressures.push_back(p * 1e6);
+      }
+      const auto points = calibration::computed_envelope(base, packing, pressures, jobs);
+      calibration::write_dataset(make_target, "synthetic_" + fs::path(make_target).filename().string(), base, points,
+                                 calibration::packing_fingerprint(packing));
+      std::cout << "wrote " << (fs::path(make_target) / "dataset.yaml").string() << " (" << points.size()
+                << " tests at " << describe({base.contact.cohesion, base.contact.friction_angle, base.contact.tensile_strength})
+                << ")\n";
+      return 0;
+    }
+    const calibration::Dataset data = calibration::read_dataset(target);
 
     calibration::StrengthCalibrationSettings s;
     s.target = data.name;
@@ -117,8 +147,6 @@ int main(int argc, char** argv) {
     s.base = base;
     s.packing_fingerprint = calibration::packing_fingerprint(packing);
     s.extra = {{"overrides", overrides}, {"quick", quick}};
-    if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-
     calibration::History history(dir / "history.jsonl", s.as_json(), resume);
     if (!history.evaluations().empty())
       std::cerr << "resuming: " << history.evaluations().size() << " evaluations in " << (dir / "history.jsonl").string()
@@ -147,14 +175,20 @@ int main(int argc, char** argv) {
                                     {"evaluation", r.best.index}, {"points", points}}},
                           {"evaluations", r.evaluations},
                           {"converged", r.converged},
+                          {"on_bounds", calibration::parameters_on_bounds(s, r.best.x)},
                           {"tolerance", tolerance},
                           {"settings", s.as_json()}});
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    calibration::write_calibration_report(dir, s, history, r, wall, jobs);
+    for (const std::string& b : calibration::parameters_on_bounds(s, r.best.x))
+      std::cout << "warning: the best point has " << b << ": the target may be out of reach within the bounds\n";
     std::cout << "best: " << describe(r.best.x) << ", Eq. 9 = " << r.best.objective << " after " << r.evaluations
               << " envelopes (" << (r.converged ? "within" : "NOT within") << " the tolerance " << tolerance << ")\n"
-              << "wrote " << (dir / "result.json").string() << "\n";
+              << "wrote " << (dir / "result.json").string() << ", " << (dir / "report.md").string() << "\n";
     return r.converged ? 0 : 4;
   } catch (const dem::InputError& e) {
-    std::cerr << "calibrate: " << e.what() << "\n";
+    const std::string m = e.what();
+    std::cerr << (m.rfind("calibrate:", 0) == 0 ? "" : "calibrate: ") << m << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "calibrate: " << e.what() << "\n";

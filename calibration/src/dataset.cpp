@@ -1,5 +1,7 @@
 #include "calibration/dataset.hpp"
 
+#include "calibration/envelope.hpp"
+
 #include "dem/input.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -106,6 +108,29 @@ Dataset read_dataset(const std::string& path_in) {
   }
   if (d.envelope().empty()) throw InputError("dataset: '" + path.string() + "' has no test with use: envelope");
   return d;
+}
+
+void write_dataset(const std::string& dir_in, const std::string& name, const dem::Parameters& p,
+                   const std::vector<EnvelopePoint>& points, const std::string& packing) {
+  const fs::path dir(dir_in);
+  fs::create_directories(dir);
+  std::ofstream y(dir / "dataset.yaml");
+  y.precision(17);
+  y << "# A target the model made itself (calibrate --make-target): its answers are known.\n"
+    << "name: " << name << "\nrock: model\n"
+    << "source: computed with c " << p.contact.cohesion * 1e-6 << " MPa, phi " << p.contact.friction_angle * 180.0 / M_PI
+    << " deg, T " << p.contact.tensile_strength * 1e-6 << " MPa on the packing " << packing << "\n"
+    << "known: {c_MPa: " << p.contact.cohesion * 1e-6 << ", phi_deg: " << p.contact.friction_angle * 180.0 / M_PI
+    << ", T_MPa: " << p.contact.tensile_strength * 1e-6 << "}\n"
+    << "stress_measure: sigma_1\ntests:\n";
+  for (const EnvelopePoint& e : points) {
+    const std::string file = "p" + std::to_string(static_cast<int>(std::lround(e.confining_pressure * 1e-6))) + ".csv";
+    std::ofstream c(dir / file);
+    c.precision(10);
+    c << "# computed; confining pressure " << e.confining_pressure * 1e-6 << " MPa\naxial_strain,axial_stress_MPa\n";
+    for (const auto& [strain, stress] : e.curve) c << strain << "," << stress * 1e-6 << "\n";
+    y << "  - {confining_MPa: " << e.confining_pressure * 1e-6 << ", file: " << file << ", use: envelope}\n";
+  }
 }
 
 }  // namespace calibration

@@ -40,6 +40,8 @@ EnvelopePoint run_point(dem::Parameters p, const dem::Particles& packing, double
   e.steps = r.steps;
   e.wall_s = r.wall_s;
   e.stop_reason = r.stop_reason;
+  for (const dem::HistoryRow& row : r.history)
+    if (row.stage == 1) e.curve.emplace_back(row.axial_strain, 0.5 * (row.stress_top + row.stress_bottom));
   return e;
 }
 }  // namespace

@@ -2,6 +2,8 @@
 // per test, see data/README.md) whose tests are triaxial compressions at given confinements.
 #pragma once
 
+#include "dem/parameters.hpp"
+
 #include <string>
 #include <vector>
 
@@ -27,5 +29,11 @@ struct Dataset {
 // Reads DIR/dataset.yaml (or the yaml file itself) and its CSVs. Throws dem::InputError with one line
 // naming the file and the problem: missing, malformed, a test without points, a negative pressure.
 Dataset read_dataset(const std::string& path);
+
+// Writes a dataset of computed tests (stress_measure sigma_1) into `dir`: a target with known
+// parameters (recorded in dataset.yaml) for checking that a calibration recovers them.
+struct EnvelopePoint;
+void write_dataset(const std::string& dir, const std::string& name, const dem::Parameters& p,
+                   const std::vector<EnvelopePoint>& points, const std::string& packing);
 
 }  // namespace calibration

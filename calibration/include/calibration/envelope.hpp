@@ -23,6 +23,8 @@ struct EnvelopePoint {
   std::int64_t steps = 0;
   double wall_s = 0.0;
   std::string stop_reason;
+  // The loading curve (axial strain, sigma_1 in Pa) of the axial stage; not kept in the history.
+  std::vector<std::pair<double, double>> curve;
 };
 
 // A computed failure envelope: one laboratory test (uniaxial at p = 0, triaxial above) per

@@ -1,0 +1,93 @@
+#include "calibration/report.hpp"
+
+#include "verification/svg_plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace calibration {
+
+namespace {
+const char* names[] = {"c", "phi", "T"};
+double shown(int k, double v) { return k == 1 ? v * 180.0 / M_PI : v * 1e-6; }
+const char* unit(int k) { return k == 1 ? "deg" : "MPa"; }
+}  // namespace
+
+std::vector<std::string> parameters_on_bounds(const StrengthCalibrationSettings& s, const Point& x) {
+  std::vector<std::string> out;
+  for (int k = 0; k < 3; ++k) {
+    const double w = s.upper[k] - s.lower[k];
+    std::ostringstream os;
+    os << std::setprecision(4);
+    if (x[k] - s.lower[k] < 0.01 * w) os << names[k] << " at its lower bound " << shown(k, s.lower[k]) << " " << unit(k);
+    else if (s.upper[k] - x[k] < 0.01 * w) os << names[k] << " at its upper bound " << shown(k, s.upper[k]) << " " << unit(k);
+    else continue;
+    out.push_back(os.str());
+  }
+  return out;
+}
+
+void write_calibration_report(const std::filesystem::path& dir, const StrengthCalibrationSettings& s,
+                              const History& history, const StrengthCalibrationOutcome& r, double wall_s, int jobs) {
+  const Evaluation& best = r.best;
+  verification::Plot envelope{"Failure envelope (Fig. 11): target and computed at the best point",
+                              "confining pressure p (MPa)", "peak sigma_1 (MPa)", {}};
+  verification::PlotSeries target{"target: " + s.target, {}, {}, true, false};
+  verification::PlotSeries computed{"computed, best point", {}, {}, true, true};
+  for (std::size_t i = 0; i < s.pressures.size(); ++i) {
+    target.x.push_back(s.pressures[i] * 1e-6);
+    target.y.push_back(s.measured_sigma_1[i] * 1e-6);
+    computed.x.push_back(best.points[i].confining_pressure * 1e-6);
+    computed.y.push_back(best.points[i].peak_sigma_1 * 1e-6);
+  }
+  envelope.series = {target, computed};
+  verification::Plot path{"Optimiser path: Eq. 9 per evaluation", "evaluation", "Eq. 9", {}};
+  verification::PlotSeries each{"each evaluation", {}, {}, true, false}, so_far{"best so far", {}, {}, false, false};
+  double running = INFINITY;
+  for (const Evaluation& e : history.evaluations()) {
+    running = std::min(running, e.objective);
+    each.x.push_back(e.index + 1);
+    each.y.push_back(e.objective);
+    so_far.x.push_back(e.index + 1);
+    so_far.y.push_back(running);
+  }
+  path.series = {each, so_far};
+  const std::string svg_envelope = verification::svg_chart(envelope), svg_path = verification::svg_chart(path);
+  std::ofstream(dir / "envelope.svg") << svg_envelope;
+  std::ofstream(dir / "optimiser_path.svg") << svg_path;
+
+  std::ostringstream md;
+  md << std::setprecision(4);
+  md << "# Strength calibration: " << s.target << "\n\n"
+     << "Eq. 9 over " << s.pressures.size() << " confinements; optimiser " << s.optimizer << " (start design "
+     << s.start_design << ", batch " << s.batch << "), budget " << s.budget << " envelopes, tolerance " << s.tolerance
+     << "; packing " << s.packing_fingerprint << ".\n\n"
+     << "**Best (evaluation " << best.index + 1 << "): c " << shown(0, best.x[0]) << " MPa, phi " << shown(1, best.x[1])
+     << " deg, T " << shown(2, best.x[2]) << " MPa, Eq. 9 = " << best.objective << "** ("
+     << (r.converged ? "within" : "not within") << " the tolerance) after " << r.evaluations
+     << " envelopes (the paper: 95 with SNOBFIT); " << wall_s << " s of wall time here with " << jobs << " jobs.\n\n";
+  const std::vector<std::string> bounds = parameters_on_bounds(s, best.x);
+  if (!bounds.empty()) {
+    md << "The best point lies on the box:";
+    for (const std::string& b : bounds) md << " " << b << ";";
+    md << " the target may be out of reach within these bounds for this packing.\n\n";
+  }
+  md << "| p (MPa) | target sigma_1 (MPa) | computed (MPa) | relative error | E (GPa) | nu | stop |\n|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < s.pressures.size(); ++i) {
+    const EnvelopePoint& e = best.points[i];
+    md << "| " << s.pressures[i] * 1e-6 << " | " << s.measured_sigma_1[i] * 1e-6 << " | " << e.peak_sigma_1 * 1e-6
+       << " | " << (e.peak_sigma_1 - s.measured_sigma_1[i]) / s.measured_sigma_1[i] << " | " << e.E * 1e-9 << " | "
+       << e.nu << " | " << e.stop_reason << " |\n";
+  }
+  md << "\n![envelope](envelope.svg)\n\n![optimiser path](optimiser_path.svg)\n\n"
+     << "Every evaluation: `history.jsonl` (SI units); the best: `result.json`.\n";
+  std::ofstream(dir / "report.md") << md.str();
+  std::ofstream html(dir / "report.html");
+  html << "<!doctype html><html><head><meta charset=\"utf-8\"><title>Strength calibration: " << s.target
+       << "</title></head><body><pre>" << md.str() << "</pre>" << svg_envelope << svg_path << "</body></html>\n";
+}
+
+}  // namespace calibration
