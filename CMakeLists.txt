@@ -40,6 +40,7 @@ find_package(CLI11 REQUIRED)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 find_package(GTest REQUIRED)
 find_package(NLopt 2.7 REQUIRED)
+find_package(MPI REQUIRED COMPONENTS CXX)
 
 enable_testing()
 

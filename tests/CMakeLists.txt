@@ -83,3 +83,16 @@ add_test(NAME verify_elastic_quick COMMAND $<TARGET_FILE:verify> --suite elastic
 # 97 s on the machine of stop 8, 594 s on the slower one of stop 9 (-j 2): its own limit, above
 # the suite's 900 s default, so a slow machine does not fail it.
 set_tests_properties(verify_elastic_quick PROPERTIES LABELS integration TIMEOUT 2400)
+
+# calibrate: the same history with 1 process and 2 MPI ranks; bad input gives one line and exit 2.
+set(calibrate_exe $<TARGET_FILE:calibrate>)
+add_test(NAME cli_calibrate_mpi_ranks_agree
+         COMMAND ${CMAKE_COMMAND} -DCALIBRATE=${calibrate_exe} -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/calibrate_ranks -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibrate_ranks.cmake)
+set_tests_properties(cli_calibrate_mpi_ranks_agree PROPERTIES LABELS integration)
+add_test(NAME cli_calibrate_missing_dataset COMMAND ${calibrate_exe} --target ${CMAKE_CURRENT_BINARY_DIR}/no_such_dataset --out ${CMAKE_CURRENT_BINARY_DIR}/calibrate_bad)
+set_tests_properties(cli_calibrate_missing_dataset PROPERTIES PASS_REGULAR_EXPRESSION "^calibrate: dataset: '.*no_such_dataset' does not exist\n$")
+add_test(NAME cli_calibrate_reversed_bounds COMMAND ${calibrate_exe} --target ${PROJECT_SOURCE_DIR}/data/ldb_granite_martin1997 --c-MPa 500,100 --out ${CMAKE_CURRENT_BINARY_DIR}/calibrate_bad)
+set_tests_properties(cli_calibrate_reversed_bounds PROPERTIES PASS_REGULAR_EXPRESSION "--c-MPa needs two numbers lo,hi with lo < hi")
+add_test(NAME cli_calibrate_budget_below_design COMMAND ${calibrate_exe} --target ${PROJECT_SOURCE_DIR}/data/ldb_granite_martin1997 --quick --budget 3 --out ${CMAKE_CURRENT_BINARY_DIR}/calibrate_small_budget)
+set_tests_properties(cli_calibrate_budget_below_design PROPERTIES PASS_REGULAR_EXPRESSION "--budget 3 is below the start design of 8")

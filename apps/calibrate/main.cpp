@@ -4,7 +4,10 @@
 // Strength (Section 4.2): c, phi and T minimising Eq. 9 over the target's envelope (its tests with
 // use: envelope), the other parameters from the input (defaults: the paper's). Every evaluation is
 // appended to DIR/history.jsonl as it finishes; --resume continues a killed calibration without
-// running a finished evaluation again. DIR/result.json holds the best point.
+// running a finished evaluation again. DIR/result.json holds the best point. Under
+// `mpirun -n K calibrate ...` an envelope's tests are spread over the K ranks (each with --jobs
+// threads); every rank replays the same optimiser on the same results, rank 0 writes the files, and
+// the history is the same whatever K.
 #include "calibration/dataset.hpp"
 #include "calibration/history.hpp"
 #include "calibration/report.hpp"
@@ -14,12 +17,14 @@
 #include "dem/run_summary.hpp"
 
 #include <CLI/CLI.hpp>
+#include <mpi.h>
 
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <thread>
 
@@ -41,9 +46,53 @@ std::string describe(const calibration::Point& x) {
   return os.str();
 }
 
+// Every rank's results to every rank: each sends its own entries as JSON (exact for doubles).
+void exchange_results(std::vector<calibration::EnvelopePoint>& points, const std::string& error, int rank, int size) {
+  nlohmann::json mine = {{"error", error}, {"points", nlohmann::json::array()}};
+  for (std::size_t i = static_cast<std::size_t>(rank); i < points.size(); i += static_cast<std::size_t>(size))
+    mine["points"].push_back({{"index", i}, {"point", calibration::point_to_json(points[i])}});
+  const std::string text = mine.dump();
+  int length = static_cast<int>(text.size());
+  std::vector<int> lengths(size), offsets(size, 0);
+  MPI_Allgather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  for (int r = 1; r < size; ++r) offsets[r] = offsets[r - 1] + lengths[r - 1];
+  std::string all(static_cast<std::size_t>(offsets[size - 1] + lengths[size - 1]), ' ');
+  MPI_Allgatherv(text.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR, MPI_COMM_WORLD);
+  for (int r = 0; r < size; ++r) {
+    const nlohmann::json theirs = nlohmann::json::parse(all.substr(offsets[r], lengths[r]));
+    const std::string why = theirs.at("error").get<std::string>();
+    if (!why.empty()) throw std::runtime_error(r == rank ? why : "rank " + std::to_string(r) + ": " + why);
+    if (r == rank) continue;
+    for (const auto& e : theirs.at("points"))
+      points[e.at("index").get<std::size_t>()] = calibration::point_from_json(e.at("point"));
+  }
+}
+
+struct MpiSession {
+  MpiSession(int& argc, char**& argv) {
+    int provided = 0;
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+  }
+  ~MpiSession() { MPI_Finalize(); }
+  int rank = 0, size = 1;
+};
+
+int run(int argc, char** argv, const MpiSession& mpi);
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  MpiSession mpi(argc, argv);
+  return run(argc, argv, mpi);
+}
+
+namespace {
+int run(int argc, char** argv, const MpiSession& mpi) {
+  const bool root = mpi.rank == 0;
+  static std::ostringstream quiet;
+  std::ostream& say = root ? std::cerr : quiet;  // only rank 0 speaks
   CLI::App app{"calibrate: micro strength parameters (c, phi, T) of the bonded-sphere model from a measured "
                "failure envelope (Wang & Tonon 2009, Section 4.2, Eq. 9)"};
   std::string target, out = "calibration-out", stage = "strength", packing_file, optimizer = "gp";
@@ -91,6 +140,11 @@ int main(int argc, char** argv) {
     pair_of(t_range, "--T-MPa");
     if (c_range[0] <= 0.0 || phi_range[0] < 0.0 || phi_range[1] >= 90.0 || t_range[0] <= 0.0)
       throw dem::InputError("calibrate: bounds must keep c > 0, 0 <= phi < 90 deg, T > 0");
+    // Everything that can be refused is checked before a file is written.
+    const calibration::Dataset data = target.empty() ? calibration::Dataset{} : calibration::read_dataset(target);
+    if (!target.empty() && optimizer == "gp" && budget < design)
+      throw dem::InputError("calibrate: --budget " + std::to_string(budget) + " is below the start design of " +
+                            std::to_string(design) + " envelopes (--start-design)");
     if (quick) {
       overrides.insert(overrides.begin(), {"specimen.particles=300", "specimen.diameter_mm=8", "specimen.height_mm=16",
                                            "specimen.porosity=0.44", "specimen.max_overlap_ratio=0.08"});
@@ -111,9 +165,13 @@ int main(int argc, char** argv) {
     } else if (resume && fs::exists(saved)) {
       packing = from_file(saved.string());
     } else {
-      packing = dem::make_specimen(base, nullptr, [](const std::string& m) { std::cerr << m << "\n"; });
+      packing = dem::make_specimen(base, nullptr, [&](const std::string& m) { say << m << "\n"; });
     }
-    if (!fs::exists(saved) || !packing_file.empty()) dem::save_packing(saved.string(), packing, base.specimen);
+    if (root && (!fs::exists(saved) || !packing_file.empty())) dem::save_packing(saved.string(), packing, base.specimen);
+    calibration::JobRanks ranks{mpi.rank, mpi.size,
+                                [&](std::vector<calibration::EnvelopePoint>& points, const std::string& error) {
+                                  exchange_results(points, error, mpi.rank, mpi.size);
+                                }};
     if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     if (!make_target.empty()) {
       std::vector<double> pressures;
@@ -121,15 +179,14 @@ int main(int argc, char** argv) {
         if (!(p >= 0.0)) throw dem::InputError("calibrate: --pressures-MPa must be >= 0");
         pressures.push_back(p * 1e6);
       }
-      const auto points = calibration::computed_envelope(base, packing, pressures, jobs);
-      calibration::write_dataset(make_target, "synthetic_" + fs::path(make_target).filename().string(), base, points,
+      const auto points = calibration::computed_envelope(base, packing, pressures, jobs, {}, ranks);
+      if (root) calibration::write_dataset(make_target, "synthetic_" + fs::path(make_target).filename().string(), base, points,
                                  calibration::packing_fingerprint(packing));
-      std::cout << "wrote " << (fs::path(make_target) / "dataset.yaml").string() << " (" << points.size()
+      if (root) std::cout << "wrote " << (fs::path(make_target) / "dataset.yaml").string() << " (" << points.size()
                 << " tests at " << describe({base.contact.cohesion, base.contact.friction_angle, base.contact.tensile_strength})
                 << ")\n";
       return 0;
     }
-    const calibration::Dataset data = calibration::read_dataset(target);
 
     calibration::StrengthCalibrationSettings s;
     s.target = data.name;
@@ -147,12 +204,28 @@ int main(int argc, char** argv) {
     s.base = base;
     s.packing_fingerprint = calibration::packing_fingerprint(packing);
     s.extra = {{"overrides", overrides}, {"quick", quick}};
-    calibration::History history(dir / "history.jsonl", s.as_json(), resume);
+    // Rank 0 checks and starts (or repairs) the history before the others read it.
+    std::unique_ptr<calibration::History> history_on_root;
+    int started = 1;
+    std::string why;
+    if (root) try {
+        history_on_root = std::make_unique<calibration::History>(dir / "history.jsonl", s.as_json(), resume);
+      } catch (const dem::InputError& e) {
+        started = 0;
+        why = e.what();
+      }
+    MPI_Bcast(&started, 1, MPI_INT, 0, MPI_COMM_WORLD);  // the others wait for rank 0's history
+    if (!started) {
+      if (root) throw dem::InputError(why);
+      return 2;
+    }
+    calibration::History history = root ? std::move(*history_on_root)
+                                        : calibration::History(dir / "history.jsonl", s.as_json(), resume, false);
     if (!history.evaluations().empty())
-      std::cerr << "resuming: " << history.evaluations().size() << " evaluations in " << (dir / "history.jsonl").string()
+ say << "resuming: " << history.evaluations().size() << " evaluations in " << (dir / "history.jsonl").string()
                 << "\n";
-    std::cerr << "calibrate: " << data.name << ", " << s.pressures.size() << " confinements, " << packing.size()
-              << " spheres, budget " << budget << " envelopes, " << jobs << " jobs\n";
+    say << "calibrate: " << data.name << ", " << s.pressures.size() << " confinements, " << packing.size()
+              << " spheres, budget " << budget << " envelopes, " << jobs << " jobs" << (mpi.size > 1 ? " on each of " + std::to_string(mpi.size) + " MPI ranks" : "") << "\n";
     const auto t0 = std::chrono::steady_clock::now();
     int done_here = 0;
     const std::size_t already = history.evaluations().size();
@@ -160,12 +233,13 @@ int main(int argc, char** argv) {
       ++done_here;
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double eta = elapsed / done_here * (budget - static_cast<int>(already) - done_here);
-      std::cerr << std::setprecision(4) << "evaluation " << e.index + 1 << "/" << budget << ": " << describe(e.x)
+      say << std::setprecision(4) << "evaluation " << e.index + 1 << "/" << budget << ": " << describe(e.x)
                 << " -> Eq. 9 " << e.objective << " (" << std::setprecision(3) << e.wall_s << " s); best "
                 << std::setprecision(4) << best.objective << " at evaluation " << best.index + 1 << "; ETA "
                 << std::setprecision(3) << eta << " s (upper bound)\n";
     };
-    const calibration::StrengthCalibrationOutcome r = calibration::calibrate_strength(s, packing, history, jobs, progress);
+    const calibration::StrengthCalibrationOutcome r = calibration::calibrate_strength(s, packing, history, jobs, progress, ranks);
+    if (!root) return r.converged ? 0 : 4;
     nlohmann::json points = calibration::to_json(r.best)["points"];
     dem::write_json_file(dir / "result.json",
                          {{"target", data.name},
@@ -188,10 +262,11 @@ int main(int argc, char** argv) {
     return r.converged ? 0 : 4;
   } catch (const dem::InputError& e) {
     const std::string m = e.what();
-    std::cerr << (m.rfind("calibrate:", 0) == 0 ? "" : "calibrate: ") << m << "\n";
+    say << (m.rfind("calibrate:", 0) == 0 ? "" : "calibrate: ") << m << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "calibrate: " << e.what() << "\n";
+    say << "calibrate: " << e.what() << "\n";
     return 1;
   }
 }
+}  // namespace

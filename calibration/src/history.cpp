@@ -10,12 +10,27 @@ using nlohmann::json;
 
 // SI values: a history read back holds the very doubles that were written (a scaled value would
 // not round-trip bit for bit).
+json point_to_json(const EnvelopePoint& p) {
+  return {{"confining_Pa", p.confining_pressure}, {"peak_sigma_1_Pa", p.peak_sigma_1}, {"E_Pa", p.E}, {"nu", p.nu},
+          {"strain_at_peak", p.strain_at_peak}, {"steps", p.steps}, {"wall_s", p.wall_s}, {"stop_reason", p.stop_reason}};
+}
+
+EnvelopePoint point_from_json(const json& p) {
+  EnvelopePoint q;
+  q.confining_pressure = p.at("confining_Pa").get<double>();
+  q.peak_sigma_1 = p.at("peak_sigma_1_Pa").get<double>();
+  q.E = p.at("E_Pa").get<double>();
+  q.nu = p.at("nu").get<double>();
+  q.strain_at_peak = p.at("strain_at_peak").get<double>();
+  q.steps = p.at("steps").get<std::int64_t>();
+  q.wall_s = p.at("wall_s").get<double>();
+  q.stop_reason = p.at("stop_reason").get<std::string>();
+  return q;
+}
+
 json to_json(const Evaluation& e) {
   json points = json::array();
-  for (const EnvelopePoint& p : e.points)
-    points.push_back({{"confining_Pa", p.confining_pressure}, {"peak_sigma_1_Pa", p.peak_sigma_1},
-                      {"E_Pa", p.E}, {"nu", p.nu}, {"strain_at_peak", p.strain_at_peak},
-                      {"steps", p.steps}, {"wall_s", p.wall_s}, {"stop_reason", p.stop_reason}});
+  for (const EnvelopePoint& p : e.points) points.push_back(point_to_json(p));
   return {{"evaluation", e.index}, {"x", e.x}, {"objective", e.objective}, {"points", points}, {"wall_s", e.wall_s}};
 }
 
@@ -25,22 +40,13 @@ Evaluation evaluation_from_json(const json& j) {
   e.x = j.at("x").get<std::vector<double>>();
   e.objective = j.at("objective").get<double>();
   e.wall_s = j.at("wall_s").get<double>();
-  for (const json& p : j.at("points")) {
-    EnvelopePoint q;
-    q.confining_pressure = p.at("confining_Pa").get<double>();
-    q.peak_sigma_1 = p.at("peak_sigma_1_Pa").get<double>();
-    q.E = p.at("E_Pa").get<double>();
-    q.nu = p.at("nu").get<double>();
-    q.strain_at_peak = p.at("strain_at_peak").get<double>();
-    q.steps = p.at("steps").get<std::int64_t>();
-    q.wall_s = p.at("wall_s").get<double>();
-    q.stop_reason = p.at("stop_reason").get<std::string>();
-    e.points.push_back(q);
-  }
+  for (const json& p : j.at("points")) e.points.push_back(point_from_json(p));
   return e;
 }
 
-History::History(const std::filesystem::path& file, const json& settings, bool resume) : file_(file) {
+History::History(const std::filesystem::path& file, const json& settings, bool resume, bool writer)
+    : file_(file), writer_(writer) {
+  if (!writer && !resume) return;  // the writer checked and started the file
   const bool exists = std::filesystem::exists(file);
   if (exists && !resume)
     throw dem::InputError("calibrate: '" + file.string() + "' exists; continue it with --resume or give another --out");
@@ -68,11 +74,12 @@ History::History(const std::filesystem::path& file, const json& settings, bool r
       }
       evaluations_.push_back(evaluation_from_json(j));
     }
+    if (!writer) return;
     // Rewrite without a torn tail so appends start on a fresh line.
     std::ofstream out(file, std::ios::trunc);
     out << json{{"settings", settings}}.dump() << "\n";
     for (const Evaluation& e : evaluations_) out << to_json(e).dump() << "\n";
-  } else {
+  } else if (writer) {
     std::ofstream out(file);
     if (!out) throw dem::InputError("calibrate: cannot write '" + file.string() + "'");
     out << json{{"settings", settings}}.dump() << "\n";
@@ -80,9 +87,11 @@ History::History(const std::filesystem::path& file, const json& settings, bool r
 }
 
 void History::append(const Evaluation& e) {
-  std::ofstream out(file_, std::ios::app);
-  out << to_json(e).dump() << "\n";
-  out.flush();
+  if (writer_) {
+    std::ofstream out(file_, std::ios::app);
+    out << to_json(e).dump() << "\n";
+    out.flush();
+  }
   evaluations_.push_back(e);
 }
 

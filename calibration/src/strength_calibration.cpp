@@ -61,7 +61,7 @@ namespace {
 // computed and appended.
 double evaluate(const StrengthCalibrationSettings& s, const dem::Particles& packing, History& history, int jobs,
                 int index, const Point& x, const std::function<void(const Evaluation&, const Evaluation&)>& progress,
-                const std::function<Evaluation()>& best_of) {
+                const std::function<Evaluation()>& best_of, const JobRanks& ranks) {
   if (index < static_cast<int>(history.evaluations().size())) {
     if (history.evaluations()[index].x != x)
       throw dem::InputError("calibrate: the history's evaluation " + std::to_string(index) +
@@ -73,7 +73,7 @@ double evaluate(const StrengthCalibrationSettings& s, const dem::Particles& pack
   Evaluation e;
   e.index = index;
   e.x = x;
-  e.points = computed_envelope(with_strength(s.base, e.x), packing, s.pressures, jobs);
+  e.points = computed_envelope(with_strength(s.base, e.x), packing, s.pressures, jobs, {}, ranks);
   std::vector<double> simulated;
   for (const EnvelopePoint& p : e.points) simulated.push_back(p.peak_sigma_1);
   e.objective = envelope_misfit(s.measured_sigma_1, simulated);
@@ -88,6 +88,7 @@ struct NloptContext {
   const dem::Particles* packing;
   History* history;
   int jobs;
+  const JobRanks* ranks;
   int next = 0;
   const std::function<void(const Evaluation&, const Evaluation&)>* progress;
   std::function<Evaluation()> best_of;
@@ -104,7 +105,7 @@ double nlopt_objective(unsigned n, const double* u, double*, void* data) {
       nlopt_force_stop(c.opt);
       return HUGE_VAL;
     }
-    return evaluate(*c.s, *c.packing, *c.history, c.jobs, c.next++, x, *c.progress, c.best_of);
+    return evaluate(*c.s, *c.packing, *c.history, c.jobs, c.next++, x, *c.progress, c.best_of, *c.ranks);
   } catch (...) {
     c.error = std::current_exception();
     nlopt_force_stop(c.opt);
@@ -116,7 +117,7 @@ double nlopt_objective(unsigned n, const double* u, double*, void* data) {
 // Eq. 9 reaches the tolerance; CRS2's random numbers come from the seed.
 void run_nlopt(const StrengthCalibrationSettings& s, const dem::Particles& packing, History& history, int jobs,
                const std::function<void(const Evaluation&, const Evaluation&)>& progress,
-               const std::function<Evaluation()>& best_of) {
+               const std::function<Evaluation()>& best_of, const JobRanks& ranks) {
   const unsigned n = static_cast<unsigned>(s.lower.size());
   nlopt_opt opt = nlopt_create(s.optimizer == "crs2" ? NLOPT_GN_CRS2_LM : NLOPT_GN_DIRECT_L, n);
   std::vector<double> lo(n, 0.0), hi(n, 1.0), u(n, 0.5);
@@ -125,7 +126,7 @@ void run_nlopt(const StrengthCalibrationSettings& s, const dem::Particles& packi
   nlopt_set_maxeval(opt, s.budget);
   nlopt_set_stopval(opt, s.tolerance);
   nlopt_srand(s.seed);
-  NloptContext c{&s, &packing, &history, jobs, 0, &progress, best_of, nullptr, opt};
+  NloptContext c{&s, &packing, &history, jobs, &ranks, 0, &progress, best_of, nullptr, opt};
   nlopt_set_min_objective(opt, nlopt_objective, &c);
   double f = 0.0;
   nlopt_optimize(opt, u.data(), &f);
@@ -137,7 +138,8 @@ void run_nlopt(const StrengthCalibrationSettings& s, const dem::Particles& packi
 
 StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings& s, const dem::Particles& packing,
                                               History& history, int jobs,
-                                              const std::function<void(const Evaluation&, const Evaluation&)>& progress) {
+                                              const std::function<void(const Evaluation&, const Evaluation&)>& progress,
+                                              const JobRanks& ranks) {
   if (s.optimizer != "gp" && s.optimizer != "direct-l" && s.optimizer != "crs2")
     throw dem::InputError("calibrate: --optimizer " + s.optimizer + ": valid gp | direct-l | crs2");
   if (s.optimizer == "gp" && s.budget < s.start_design)
@@ -154,7 +156,7 @@ StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings&
     return e[b];
   };
   if (s.optimizer != "gp") {
-    run_nlopt(s, packing, history, jobs, progress, best_of);
+    run_nlopt(s, packing, history, jobs, progress, best_of, ranks);
     StrengthCalibrationOutcome r;
     r.best = best_of();
     r.evaluations = static_cast<int>(history.evaluations().size());
@@ -178,7 +180,7 @@ StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings&
       batch = optimiser.propose(x, f, std::min(s.batch, s.budget - start));
     }
     for (std::size_t b = 0; b < batch.size(); ++b)
-      evaluate(s, packing, history, jobs, start + static_cast<int>(b), batch[b], progress, best_of);
+      evaluate(s, packing, history, jobs, start + static_cast<int>(b), batch[b], progress, best_of, ranks);
     start += static_cast<int>(batch.size());
   }
   out.best = best_of();

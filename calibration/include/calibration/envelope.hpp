@@ -27,12 +27,24 @@ struct EnvelopePoint {
   std::vector<std::pair<double, double>> curve;
 };
 
+// Which of an evaluation's jobs this process runs, and how the processes share their results:
+// with MPI (apps/calibrate) rank r of K runs jobs r, r + K, ... and `exchange` hands every rank
+// every result; alone, rank 0 of 1 runs all and there is nothing to exchange.
+struct JobRanks {
+  int rank = 0, size = 1;
+  // Fills the other ranks' entries; `error` is this rank's failure ("" if none), and every rank
+  // throws if any rank failed, so none is left waiting for the others.
+  std::function<void(std::vector<EnvelopePoint>&, const std::string& error)> exchange;
+};
+
 // A computed failure envelope: one laboratory test (uniaxial at p = 0, triaxial above) per
 // confinement on `packing` with parameters `p`. A pure function of (p, packing, pressures): each
-// test is an independent job, run `jobs` at a time on threads of one engine thread each, so the
-// result does not depend on `jobs`. `progress` (optional) is told each finished test.
+// test is an independent job, run `jobs` at a time on threads of one engine thread each (and
+// spread over `ranks`), so the result does not depend on `jobs` or the ranks. `progress`
+// (optional) is told each test this process finished.
 std::vector<EnvelopePoint> computed_envelope(const dem::Parameters& p, const dem::Particles& packing,
                                              const std::vector<double>& pressures, int jobs,
-                                             const std::function<void(const EnvelopePoint&)>& progress = {});
+                                             const std::function<void(const EnvelopePoint&)>& progress = {},
+                                             const JobRanks& ranks = {});
 
 }  // namespace calibration

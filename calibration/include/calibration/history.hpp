@@ -26,16 +26,21 @@ class History {
 public:
   // Starts DIR/history.jsonl, or with `resume` reads it back (an absent file starts afresh). Throws
   // dem::InputError if the file exists without `resume`, or if it was written with other settings.
-  History(const std::filesystem::path& file, const nlohmann::json& settings, bool resume);
+  // A history that is not the `writer` (MPI ranks but the first) reads the file and keeps its
+  // evaluations in memory only.
+  History(const std::filesystem::path& file, const nlohmann::json& settings, bool resume, bool writer = true);
   void append(const Evaluation& e);
   const std::vector<Evaluation>& evaluations() const { return evaluations_; }
 
 private:
   std::filesystem::path file_;
+  bool writer_ = true;
   std::vector<Evaluation> evaluations_;
 };
 
 nlohmann::json to_json(const Evaluation& e);
+nlohmann::json point_to_json(const EnvelopePoint& p);  // SI, exact
+EnvelopePoint point_from_json(const nlohmann::json& j);
 Evaluation evaluation_from_json(const nlohmann::json& j);
 
 }  // namespace calibration

@@ -53,7 +53,8 @@ dem::Parameters with_strength(const dem::Parameters& base, const Point& x);
 // evaluation as it finishes, with the best so far.
 StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings& s, const dem::Particles& packing,
                                               History& history, int jobs,
-                                              const std::function<void(const Evaluation&, const Evaluation&)>& progress = {});
+                                              const std::function<void(const Evaluation&, const Evaluation&)>& progress = {},
+                                              const JobRanks& ranks = {});
 
 // FNV-1a of a packing's positions and radii: which packing a history belongs to.
 std::string packing_fingerprint(const dem::Particles& s);

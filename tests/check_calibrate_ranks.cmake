@@ -1,0 +1,33 @@
+# A small strength calibration (quick specimen, a 2-confinement target the model made itself,
+# 3 envelopes) run once as one process with 2 threads and once under mpirun with 2 ranks of one
+# thread each: history.jsonl must be the same, wall-clock fields aside.
+set(common --quick --budget 3 --start-design 2 --batch 1 --tolerance 0)
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${CALIBRATE} --make-target ${OUT}/target --quick --pressures-MPa 0,5 --out ${OUT}/make --jobs 2
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "--make-target failed (${rc}): ${err}")
+endif()
+set(target --target ${OUT}/target --packing ${OUT}/make/packing.csv)
+execute_process(COMMAND ${CALIBRATE} ${target} ${common} --out ${OUT}/one --jobs 2 RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT (rc EQUAL 0 OR rc EQUAL 4))
+  message(FATAL_ERROR "calibrate (1 process) failed (${rc}): ${err}")
+endif()
+execute_process(COMMAND ${MPIEXEC} --allow-run-as-root --oversubscribe -n 2 ${CALIBRATE} ${target} ${common} --out ${OUT}/two --jobs 1
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT (rc EQUAL 0 OR rc EQUAL 4))
+  message(FATAL_ERROR "calibrate (2 MPI ranks) failed (${rc}): ${err}")
+endif()
+foreach(run one two)
+  file(READ ${OUT}/${run}/history.jsonl h)
+  string(REGEX REPLACE "\"wall_s\":[-0-9.eE+]+" "" h "${h}")
+  set(history_${run} "${h}")
+endforeach()
+if(NOT history_one STREQUAL history_two)
+  message(FATAL_ERROR "history.jsonl differs between 1 process and 2 MPI ranks:\n${history_one}\n---\n${history_two}")
+endif()
+string(REGEX MATCHALL "\"evaluation\":" n "${history_one}")
+list(LENGTH n count)
+if(NOT count EQUAL 3)
+  message(FATAL_ERROR "expected 3 evaluations, found ${count}")
+endif()
