@@ -80,6 +80,35 @@ TEST(Effects, DefaultsSwitchNoEffectOnAndTheInputChecksTheirKeys) {
   EXPECT_THROW(read_parameters("", {"effects.machine_compliance.stiffness_N_per_m=1e8", "platens.type=fem"}), InputError);
 }
 
+namespace {
+
+// The strength factors w = T_k / (T A_c) of the intact bonds (c A_c must carry the same factor).
+std::vector<double> strength_factors(const Simulation& sim, const Parameters& p) {
+  const ContactList& c = sim.contacts();
+  const Particles& s = sim.particles();
+  std::vector<double> w;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    if (c.state[k] != BondState::bonded) continue;
+    const double area = contact_area(s.radius[c.a[k]], s.radius[c.b[k]]);
+    w.push_back(c.tensile_force_limit[k] / (p.contact.tensile_strength * area));
+    EXPECT_NEAR(c.cohesion_force[k] / (p.contact.cohesion * area), w.back(), 1e-12);
+  }
+  return w;
+}
+
+// Mean and standard deviation of `v`.
+std::pair<double, double> mean_and_sd(const std::vector<double>& v) {
+  double sum = 0.0, sum2 = 0.0;
+  for (const double x : v) {
+    sum += x;
+    sum2 += x * x;
+  }
+  const double n = static_cast<double>(v.size()), mean = sum / n;
+  return {mean, std::sqrt(sum2 / n - mean * mean)};
+}
+
+}  // namespace
+
 // Weibull modulus m = 3, unit mean: the drawn factors w = T_k / (T A_c) have mean 1 and coefficient
 // of variation sqrt(Gamma(1 + 2/m) / Gamma(1 + 1/m)^2 - 1) = 0.3634, within the sampling error of
 // ~1500 bonds (3 standard errors); c A_c carries the same factor; the draw repeats with its seed.
@@ -87,27 +116,17 @@ TEST(Effects, BondStrengthFactorsFollowTheirWeibullLaw) {
   Parameters p = test_support::small_specimen();
   p.effects["bond_strength.weibull_modulus"] = 3.0;
   auto sim = make_bonded_simulation(packing(), p);
-  const ContactList& c = sim->contacts();
-  const Particles& s = sim->particles();
-  double sum = 0.0, sum2 = 0.0;
-  std::size_t n = 0;
-  for (std::size_t k = 0; k < c.size(); ++k) {
-    if (c.state[k] != BondState::bonded) continue;
-    const double area = contact_area(s.radius[c.a[k]], s.radius[c.b[k]]);
-    const double w = c.tensile_force_limit[k] / (p.contact.tensile_strength * area);
-    EXPECT_NEAR(c.cohesion_force[k] / (p.contact.cohesion * area), w, 1e-12);
-    sum += w;
-    sum2 += w * w;
-    ++n;
-  }
+  const std::vector<double> w = strength_factors(*sim, p);
+  const std::size_t n = w.size();
   ASSERT_GT(n, 1000u);
-  const double mean = sum / n, cv = std::sqrt(sum2 / n - mean * mean) / mean;
+  const auto [mean, sd] = mean_and_sd(w);
+  const double cv = sd / mean;
   const double cv_law = std::sqrt(std::tgamma(1.0 + 2.0 / 3.0) / std::pow(std::tgamma(1.0 + 1.0 / 3.0), 2) - 1.0);
   EXPECT_NEAR(cv_law, 0.3634, 1e-3);
   EXPECT_NEAR(mean, 1.0, 3.0 * cv_law / std::sqrt(static_cast<double>(n)));
   EXPECT_NEAR(cv, cv_law, 3.0 * cv_law / std::sqrt(2.0 * n));  // standard error of a standard deviation
   auto again = make_bonded_simulation(packing(), p);
-  EXPECT_EQ(again->contacts().tensile_force_limit, c.tensile_force_limit);
+  EXPECT_EQ(again->contacts().tensile_force_limit, sim->contacts().tensile_force_limit);
   // Off: the bonds are those of the base model, bit for bit.
   auto base = make_bonded_simulation(packing(), test_support::small_specimen());
   p.effects["bond_strength.weibull_modulus"] = 0.0;
@@ -122,28 +141,18 @@ TEST(Effects, BondStrengthFactorsFollowTheirLogNormalLaw) {
   Parameters p = test_support::small_specimen();
   p.effects["bond_strength.lognormal_cv"] = 0.4;
   auto sim = make_bonded_simulation(packing(), p);
-  const ContactList& c = sim->contacts();
-  const Particles& s = sim->particles();
-  double sum = 0.0, sum2 = 0.0, lsum = 0.0, lsum2 = 0.0;
-  std::size_t n = 0;
-  for (std::size_t k = 0; k < c.size(); ++k) {
-    if (c.state[k] != BondState::bonded) continue;
-    const double w = c.tensile_force_limit[k] / (p.contact.tensile_strength * contact_area(s.radius[c.a[k]], s.radius[c.b[k]]));
-    sum += w;
-    sum2 += w * w;
-    lsum += std::log(w);
-    lsum2 += std::log(w) * std::log(w);
-    ++n;
-  }
-  ASSERT_GT(n, 1000u);
+  const std::vector<double> w = strength_factors(*sim, p);
+  ASSERT_GT(w.size(), 1000u);
+  std::vector<double> log_w;
+  for (const double x : w) log_w.push_back(std::log(x));
   const double sigma = std::sqrt(std::log(1.0 + 0.16));
-  const double mean = sum / n, cv = std::sqrt(sum2 / n - mean * mean) / mean;
-  const double lmean = lsum / n, lsd = std::sqrt(lsum2 / n - lmean * lmean);
-  const double se = 1.0 / std::sqrt(static_cast<double>(n));
+  const auto [mean, sd] = mean_and_sd(w);
+  const auto [lmean, lsd] = mean_and_sd(log_w);
+  const double se = 1.0 / std::sqrt(static_cast<double>(w.size()));
   EXPECT_NEAR(lmean, -0.5 * sigma * sigma, 3.0 * sigma * se);
   EXPECT_NEAR(lsd, sigma, 3.0 * sigma * se / std::sqrt(2.0));
   EXPECT_NEAR(mean, 1.0, 3.0 * 0.4 * se);
-  EXPECT_NEAR(cv, 0.4, 0.05);  // the CV of a skewed law converges slowly; ln w above is the sharp check
+  EXPECT_NEAR(sd / mean, 0.4, 0.05);  // the CV of a skewed law converges slowly; ln w above is the sharp check
   EXPECT_THROW(read_parameters("", {"effects.bond_strength.lognormal_cv=0.4", "effects.bond_strength.weibull_modulus=3"}),
                InputError);
 }
