@@ -141,3 +141,14 @@ TEST(Calibration, BestPointsOnTheBoxAreReported) {
   EXPECT_EQ(b[0], "c at its upper bound 1000 MPa");
   EXPECT_EQ(b[1], "T at its lower bound 5 MPa");
 }
+
+// The Table 1 target: six peaks on sigma_1 = 216.35 + 13.00 p (MPa) without curves.
+TEST(Calibration, ReadsTheTable1EnvelopeOfPeaksAlone) {
+  const Dataset d = read_dataset(ROCKDEM_SOURCE_DIR "/data/ldb_table1_mohr_coulomb");
+  const auto env = d.envelope();
+  ASSERT_EQ(env.size(), 6u);
+  for (const MeasuredTest* t : env) {
+    EXPECT_NEAR(t->peak_sigma_1, 216.35e6 + 13.0024 * t->confining_pressure, 0.01e6);
+    EXPECT_TRUE(t->file.empty());
+  }
+}

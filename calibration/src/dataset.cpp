@@ -94,17 +94,26 @@ Dataset read_dataset(const std::string& path_in) {
       if (!std::isfinite(p) || p < 0.0)
         throw InputError("dataset: '" + path.string() + "' confining_MPa " + std::to_string(p) + ": valid [0, inf)");
       t.confining_pressure = p * 1e6;
-      t.file = n["file"].as<std::string>();
       const std::string use = n["use"] ? n["use"].as<std::string>() : "envelope";
       if (use != "envelope" && use != "excluded")
         throw InputError("dataset: '" + path.string() + "' use '" + use + "': valid envelope | excluded");
       t.in_envelope = use == "envelope";
-      read_curve(path.parent_path() / t.file, t, d.stress_measure == "deviator");
+      if (n["file"]) {
+        t.file = n["file"].as<std::string>();
+        read_curve(path.parent_path() / t.file, t, d.stress_measure == "deviator");
+      } else if (n["peak_MPa"]) {  // an envelope point without its curve (e.g. a published fit)
+        const double peak = n["peak_MPa"].as<double>();
+        if (!std::isfinite(peak) || peak <= 0.0)
+          throw InputError("dataset: '" + path.string() + "' peak_MPa " + std::to_string(peak) + ": valid (0, inf)");
+        t.peak_sigma_1 = peak * 1e6 + (d.stress_measure == "deviator" ? t.confining_pressure : 0.0);
+      } else {
+        throw InputError("dataset: '" + path.string() + "' a test needs a file (its curve) or peak_MPa");
+      }
       d.tests.push_back(std::move(t));
     }
   } catch (const YAML::Exception& e) {
     throw InputError("dataset: '" + path.string() + "' lacks a key or has a wrong type (" + e.msg +
-                     "; needs name, stress_measure and tests with confining_MPa and file)");
+                     "; needs name, stress_measure and tests with confining_MPa and file or peak_MPa)");
   }
   if (d.envelope().empty()) throw InputError("dataset: '" + path.string() + "' has no test with use: envelope");
   return d;

@@ -11,7 +11,7 @@ namespace calibration {
 
 struct MeasuredTest {
   double confining_pressure = 0.0;  // Pa
-  std::string file;                 // CSV beside dataset.yaml
+  std::string file;                 // CSV beside dataset.yaml ("" for a point given by its peak alone)
   bool in_envelope = true;          // use: envelope (false: excluded, with the reason in the yaml)
   std::vector<double> axial_strain; // compression positive
   std::vector<double> sigma_1;      // Pa, axial stress (the deviator of the file plus p when it is one)
