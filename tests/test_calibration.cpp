@@ -100,7 +100,7 @@ TEST(Calibration, HistoryResumesAndRefusesOtherSettings) {
 // On a smooth bowl in 3 dimensions with its minimum inside the box, 8 space-filling points and 12
 // proposed in batches of 2 come within 0.05 of the minimiser in unit-cube distance (20 uniform
 // random points do with probability 1%) and at least halve the start design's best distance
-// (measured: 0.091 -> 0.040; the second point of each batch explores a corner); the proposals
+// (measured: 0.091 -> 0.024); the proposals
 // repeat exactly.
 TEST(Calibration, GpOptimizerFindsTheMinimumOfABowl) {
   const Point lo{20e6, 0.0, 5e6}, hi{1000e6, 1.4, 100e6};

@@ -68,6 +68,10 @@ double expected_improvement(const Gp& gp, const Vector& x, double best) {
   return (best - m) * normal_cdf(z) + s * normal_pdf(z);
 }
 
+// The surrogate models ln(f + log_offset): Eq. 9 spans orders of magnitude between a corner of the
+// box and the optimum, and a Gaussian process of f itself spends its resolution on the corners.
+constexpr double log_offset = 1e-3;
+
 struct Scaled {
   Matrix X;
   Vector y;
@@ -82,7 +86,8 @@ Scaled scale(const std::vector<Point>& x, const std::vector<double>& f, const Po
   s.y.resize(static_cast<Eigen::Index>(x.size()));
   for (std::size_t i = 0; i < x.size(); ++i) {
     for (std::size_t k = 0; k < d; ++k) s.X(i, k) = (x[i][k] - lo[k]) / (hi[k] - lo[k]);
-    s.y(i) = f[i];
+    if (!(f[i] >= 0.0)) throw std::invalid_argument("GpOptimizer: the objective must be >= 0 (as Eq. 9 is)");
+    s.y(i) = std::log(f[i] + log_offset);  // resolves the low values the search is after
   }
   s.mean = s.y.mean();
   s.sd = std::sqrt((s.y.array() - s.mean).square().mean());
@@ -140,15 +145,16 @@ Gp fitted(const Scaled& s, std::uint64_t seed) {
   return gp;
 }
 
-// The point of the unit cube with the largest expected improvement: 2000 random candidates, the
-// best five refined by coordinate search.
-Vector maximise_ei(const Gp& gp, double best, Random& random) {
+// The point of the unit cube with the largest value of `score`: 2000 random candidates, the best
+// five refined by coordinate search.
+template <class Score>
+Vector maximise(const Gp& gp, Random& random, Score&& score) {
   const Eigen::Index d = gp.X.cols();
   std::vector<std::pair<double, Vector>> pool;
   for (int i = 0; i < 2000; ++i) {
     Vector x(d);
     for (Eigen::Index k = 0; k < d; ++k) x(k) = random.uniform();
-    pool.emplace_back(expected_improvement(gp, x, best), x);
+    pool.emplace_back(score(x), x);
   }
   std::partial_sort(pool.begin(), pool.begin() + 5, pool.end(),
                     [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -162,7 +168,7 @@ Vector maximise_ei(const Gp& gp, double best, Random& random) {
           for (double sign : {-1.0, 1.0}) {
             Vector y = x;
             y(k) = std::clamp(y(k) + sign * step, 0.0, 1.0);
-            const double v = expected_improvement(gp, y, best);
+            const double v = score(y);
             if (v > value) {
               value = v;
               x = y;
@@ -226,7 +232,20 @@ std::vector<Point> GpOptimizer::propose(const std::vector<Point>& x, const std::
       gp.predict(gp.X.row(i).transpose(), m, v);
       best = std::min(best, m);
     }
-    const Vector u = maximise_ei(gp, best, random);
+    // The first point of a batch maximises expected improvement; the next one goes where the
+    // surrogate's mean is lowest (exploitation, unless it repeats a point already there), the rest
+    // by expected improvement again with the chosen points believed at their predicted means.
+    Vector u = maximise(gp, random, [&](const Vector& x) { return expected_improvement(gp, x, best); });
+    if (b == 1) {
+      const Vector v = maximise(gp, random, [&](const Vector& x) {
+        double m, var;
+        gp.predict(x, m, var);
+        return -m;
+      });
+      double nearest = INFINITY;
+      for (Eigen::Index i = 0; i < gp.X.rows(); ++i) nearest = std::min(nearest, (gp.X.row(i).transpose() - v).norm());
+      if (nearest > 0.02) u = v;
+    }
     Point p(lower_.size());
     for (std::size_t k = 0; k < p.size(); ++k) p[k] = lower_[k] + u(k) * (upper_[k] - lower_[k]);
     out.push_back(p);
@@ -251,7 +270,9 @@ GpOptimizer::Prediction GpOptimizer::predict(const std::vector<Point>& x, const 
   for (std::size_t k = 0; k < at.size(); ++k) u(k) = (at[k] - lower_[k]) / (upper_[k] - lower_[k]);
   double m, v;
   gp.predict(u, m, v);
-  return {s.mean + s.sd * m, s.sd * std::sqrt(v)};
+  // Back from ln(f + offset): the median of the log-normal and its spread to first order.
+  const double value = std::exp(s.mean + s.sd * m);
+  return {value - log_offset, value * s.sd * std::sqrt(v)};
 }
 
 }  // namespace calibration

@@ -3,7 +3,9 @@
 // with a squared-exponential kernel, one length scale per parameter and a noise variance, fitted by
 // maximum marginal likelihood; the next points maximise expected improvement, several at once by
 // the kriging believer (each chosen point joins the data at its predicted mean before the next is
-// chosen), so a batch fills the cores. The start is a space-filling Latin hypercube. Every choice
+// chosen), so a batch fills the cores; the second point of a batch goes where the surrogate's mean
+// is lowest. The surrogate models ln(f + 1e-3) of an objective f >= 0 (Eq. 9 spans orders of
+// magnitude). The start is a space-filling Latin hypercube. Every choice
 // is a deterministic function of (evaluated points, seed): a resumed calibration proposes what the
 // uninterrupted one did. Written on Eigen; the paper used SNOBFIT (its ref. 23).
 #pragma once
