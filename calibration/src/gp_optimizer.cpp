@@ -101,23 +101,31 @@ Scaled scale(const std::vector<Point>& x, const std::vector<double>& f, const Po
 Gp fitted(const Scaled& s, std::uint64_t seed) {
   const Eigen::Index d = s.X.cols();
   Random random(seed);
-  Gp gp;
-  gp.X = s.X;
-  gp.y = s.y;
-  auto try_params = [&](const Vector& log_len, double log_noise) {
-    Gp g = gp;
+  // A Gp is only copied once fitted: Eigen's LLT leaves its status unset until compute() (copying
+  // an unfitted one read an invalid enum, found by UBSan).
+  auto make = [&](const Vector& log_len, double log_noise, double* likelihood) {
+    Gp g;
+    g.X = s.X;
+    g.y = s.y;
     g.length = log_len.array().exp();
     g.noise = std::exp(log_noise);
-    return std::make_pair(g.fit(), g);
+    const double l = g.fit();
+    if (likelihood) *likelihood = l;
+    return g;
+  };
+  auto likelihood = [&](const Vector& log_len, double log_noise) {
+    double l = 0.0;
+    make(log_len, log_noise, &l);
+    return l;
   };
   Vector best_len = Vector::Constant(d, std::log(0.3));
   double best_noise = std::log(1e-3);
-  double best = try_params(best_len, best_noise).first;
+  double best = likelihood(best_len, best_noise);
   for (int trial = 0; trial < 150; ++trial) {
     Vector l(d);
     for (Eigen::Index k = 0; k < d; ++k) l(k) = std::log(0.05) + random.uniform() * (std::log(2.0) - std::log(0.05));
     const double nz = std::log(1e-6) + random.uniform() * (std::log(0.3) - std::log(1e-6));
-    const double v = try_params(l, nz).first;
+    const double v = likelihood(l, nz);
     if (v > best) {
       best = v;
       best_len = l;
@@ -131,7 +139,7 @@ Gp fitted(const Scaled& s, std::uint64_t seed) {
         double nz = best_noise;
         if (k < d) l(k) = std::clamp(l(k) + sign * step, std::log(0.05), std::log(2.0));
         else nz = std::clamp(nz + sign * 3.0 * step, std::log(1e-6), std::log(0.3));
-        const double v = try_params(l, nz).first;
+        const double v = likelihood(l, nz);
         if (v > best) {
           best = v;
           best_len = l;
@@ -139,10 +147,7 @@ Gp fitted(const Scaled& s, std::uint64_t seed) {
         }
       }
   }
-  gp.length = best_len.array().exp();
-  gp.noise = std::exp(best_noise);
-  gp.fit();
-  return gp;
+  return make(best_len, best_noise, nullptr);
 }
 
 // The point of the unit cube with the largest value of `score`: 2000 random candidates, the best

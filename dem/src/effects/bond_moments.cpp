@@ -2,8 +2,10 @@
 // carries a normal and a shear force and no moment, so two bonded spheres roll on each other
 // freely. Grain contacts in rock are cemented over an area, and bonded-particle models of rock
 // (Potyondy & Cundall 2004, the parallel bond) give the bond a bending and a twisting stiffness
-// and let the moments load the bond's rim; without them a bonded-sphere specimen's unconfined
-// strength is low against its tensile strength (the paper's Section 5 ratio).
+// and let the moments load the bond's rim; the literature offers them as a lever for the low
+// ratio of unconfined to tensile strength of bonded spheres. Measured here with the paper's T and
+// c (verification/results/effects_study.md) the rim stress of bending lowers that ratio instead:
+// the strengths must be recalibrated with the moments on.
 //
 // Each bond is taken as the short beam its normal spring already implies: K_n = pi E_c D_eq / 4
 // (Section 4.1) is E_c A / L for a cylinder of diameter and length D_eq, so the same cylinder's
@@ -33,7 +35,8 @@ public:
     return "bending and twisting springs at bonds whose moments load the bond's rim (rolling and twisting resistance, parallel bond)";
   }
   std::string signature() const override {
-    return "a stiffer, less dilatant specimen (higher E, lower nu) and a higher ratio of unconfined to tensile strength; "
+    return "a stiffer, less dilatant specimen (default specimen, beta 1: E 85 -> 92 GPa, nu 0.29 -> 0.22); with the "
+           "paper's T and c a weaker one (UCS 111 -> 68 MPa, UCS / sigma_t 4.4 -> 2.9: bending breaks the rims); "
            "two spheres: moment = -(k_b + K_s l^2) theta in bending, -k_t theta in twist";
   }
   std::string test() const override { return "tests/test_effects.cpp: Effects.BondMoments*"; }
