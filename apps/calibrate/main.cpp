@@ -19,6 +19,7 @@
 #include <CLI/CLI.hpp>
 #include <mpi.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -145,6 +146,10 @@ int run(int argc, char** argv, const MpiSession& mpi) {
     if (!target.empty() && optimizer == "gp" && budget < design)
       throw dem::InputError("calibrate: --budget " + std::to_string(budget) + " is below the start design of " +
                             std::to_string(design) + " envelopes (--start-design)");
+    // An envelope point is a peak: the tests run to 3% axial strain unless the input says otherwise
+    // (the default 1% stopped the quick specimen's tests at p >= 20 MPa before their peak).
+    if (std::none_of(overrides.begin(), overrides.end(), [](const std::string& o) { return o.rfind("test.max_strain=", 0) == 0; }))
+      overrides.insert(overrides.begin(), "test.max_strain=0.03");
     if (quick) {
       overrides.insert(overrides.begin(), {"specimen.particles=300", "specimen.diameter_mm=8", "specimen.height_mm=16",
                                            "specimen.porosity=0.44", "specimen.max_overlap_ratio=0.08"});
