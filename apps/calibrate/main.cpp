@@ -143,9 +143,7 @@ int run(int argc, char** argv, const MpiSession& mpi) {
       throw dem::InputError("calibrate: bounds must keep c > 0, 0 <= phi < 90 deg, T > 0");
     // Everything that can be refused is checked before a file is written.
     const calibration::Dataset data = target.empty() ? calibration::Dataset{} : calibration::read_dataset(target);
-    if (!target.empty() && optimizer == "gp" && budget < design)
-      throw dem::InputError("calibrate: --budget " + std::to_string(budget) + " is below the start design of " +
-                            std::to_string(design) + " envelopes (--start-design)");
+    if (!target.empty()) calibration::check_budget(budget, design, optimizer);
     // An envelope point is a peak: the tests run to 3% axial strain unless the input says otherwise
     // (the default 1% stopped the quick specimen's tests at p >= 20 MPa before their peak).
     if (std::none_of(overrides.begin(), overrides.end(), [](const std::string& o) { return o.rfind("test.max_strain=", 0) == 0; }))

@@ -39,8 +39,6 @@ int threads_in_use() { return omp_get_max_threads(); }
 
 void log(const std::string& m) { std::cerr << m << "\n"; }
 
-void write_json(const fs::path& path, const json& j) { dem::write_json_file(path, j); }
-
 json packing_json(const dem::PackingReport& r) {
   return {{"expansion_stages", r.stages},
           {"steps", r.steps},
@@ -194,7 +192,7 @@ int pack(const CommonOptions& o) {
   json info;
   const dem::Particles s = specimen(p, out, info);
   json j = {{"n_particles", s.size()}, {"packing", info}, {"parameters", json::parse(dem::parameters_as_json(p))}};
-  write_json(out / "packing.json", j);
+  dem::write_json_file(out / "packing.json", j);
   std::cout << "wrote " << (out / "packing.csv").string() << " (" << s.size() << " spheres)\n";
   return 0;
 }
@@ -232,10 +230,10 @@ int run(const CommonOptions& o_in) {
       fs::copy_file(o.input, out / "input.yaml", fs::copy_options::overwrite_existing);
     else if (o.input.empty())
       std::ofstream(out / "input.yaml") << "{}\n";
-    write_json(out / "overrides.json", json(o.overrides));
+    dem::write_json_file(out / "overrides.json", json(o.overrides));
     fs::remove(out / "checkpoint.bin");
     s = specimen(p, out, packing_info);
-    write_json(out / "packing.json", {{"packing", packing_info}});
+    dem::write_json_file(out / "packing.json", {{"packing", packing_info}});
   }
   auto sim = dem::make_bonded_simulation(std::move(s), p);
   std::vector<std::shared_ptr<coupling::FemPlatenHook>> platens;
@@ -266,7 +264,7 @@ int run(const CommonOptions& o_in) {
   j["version"] = ROCKDEM_VERSION;
   j["packing"] = packing_info;
   j["parameters"] = json::parse(dem::parameters_as_json(p));
-  write_json(out / "summary.json", j);
+  dem::write_json_file(out / "summary.json", j);
   fs::remove(out / "checkpoint.bin");
   std::cout << std::setprecision(4) << test_name << ": ";
   const dem::TestProtocol& protocol = dem::test_protocol(p.test.type);
@@ -355,7 +353,7 @@ int bench(const CommonOptions& o, const BenchOptions& b) {
   json j = last;
   j["runs"] = runs;
   j["packing"] = packing_info;
-  write_json(out / "summary.json", j);
+  dem::write_json_file(out / "summary.json", j);
   return 0;
 }
 

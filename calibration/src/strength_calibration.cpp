@@ -136,18 +136,19 @@ void run_nlopt(const StrengthCalibrationSettings& s, const dem::Particles& packi
 
 }  // namespace
 
+void check_budget(int budget, int start_design, const std::string& optimizer) {
+  if (optimizer != "gp" && optimizer != "direct-l" && optimizer != "crs2")
+    throw dem::InputError("calibrate: --optimizer " + optimizer + ": valid gp | direct-l | crs2");
+  if (optimizer == "gp" && budget < start_design)
+    throw dem::InputError("calibrate: --budget " + std::to_string(budget) + " is below the start design of " +
+                          std::to_string(start_design) + " envelopes (--start-design)");
+}
+
 StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings& s, const dem::Particles& packing,
                                               History& history, int jobs,
                                               const std::function<void(const Evaluation&, const Evaluation&)>& progress,
                                               const JobRanks& ranks) {
-  if (s.optimizer != "gp" && s.optimizer != "direct-l" && s.optimizer != "crs2")
-    throw dem::InputError("calibrate: --optimizer " + s.optimizer + ": valid gp | direct-l | crs2");
-  if (s.optimizer == "gp" && s.budget < s.start_design)
-    throw dem::InputError("calibrate: --budget " + std::to_string(s.budget) + " is below the start design of " +
-                          std::to_string(s.start_design) + " envelopes");
-  const GpOptimizer optimiser(s.lower, s.upper, s.seed);
-  const std::vector<Point> design = optimiser.space_filling(s.start_design);
-  StrengthCalibrationOutcome out;
+  check_budget(s.budget, s.start_design, s.optimizer);
   auto best_of = [&] {
     const auto& e = history.evaluations();
     std::size_t b = 0;
@@ -155,14 +156,19 @@ StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings&
       if (e[i].objective < e[b].objective) b = i;
     return e[b];
   };
-  if (s.optimizer != "gp") {
-    run_nlopt(s, packing, history, jobs, progress, best_of, ranks);
+  auto outcome = [&] {
     StrengthCalibrationOutcome r;
     r.best = best_of();
     r.evaluations = static_cast<int>(history.evaluations().size());
     r.converged = r.best.objective <= s.tolerance;
     return r;
+  };
+  if (s.optimizer != "gp") {
+    run_nlopt(s, packing, history, jobs, progress, best_of, ranks);
+    return outcome();
   }
+  const GpOptimizer optimiser(s.lower, s.upper, s.seed);
+  const std::vector<Point> design = optimiser.space_filling(s.start_design);
   int start = 0;
   while (start < s.budget) {
     // The batch beginning at evaluation `start`: from the design, or proposed from what came before.
@@ -183,10 +189,7 @@ StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings&
       evaluate(s, packing, history, jobs, start + static_cast<int>(b), batch[b], progress, best_of, ranks);
     start += static_cast<int>(batch.size());
   }
-  out.best = best_of();
-  out.evaluations = static_cast<int>(history.evaluations().size());
-  out.converged = out.best.objective <= s.tolerance;
-  return out;
+  return outcome();
 }
 
 }  // namespace calibration

@@ -48,7 +48,6 @@ void progress_io(IO& io, P& g) {
   io.value(g.k);
   io.value(g.balanced_checks);
   io.value(g.step0);
-  io.value(g.axial0);
   io.value(g.h0);
   io.value(g.next_frame);
   io.value(g.peak);
@@ -197,7 +196,6 @@ void LaboratoryTest::begin_axial() {
   lateral_->begin_axial(s);
   g.bonds0 = static_cast<std::int64_t>(sim_.n_bonds());
   g.failures0 = sim_.n_failures(FailureMode::tensile) + sim_.n_failures(FailureMode::shear);
-  g.axial0 = sim_.step_count();
   loading_->begin(sim_, platens_, g.h0, protocol_.axial_direction);
 }
 

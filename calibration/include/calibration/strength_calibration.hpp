@@ -46,6 +46,10 @@ struct StrengthCalibrationOutcome {
   bool converged = false;  // best objective <= tolerance
 };
 
+// Refuses a budget the optimiser cannot work with (the GP needs its start design), before anything
+// runs: the program calls it before it writes a file, calibrate_strength again.
+void check_budget(int budget, int start_design, const std::string& optimizer);
+
 // The parameters of evaluation point x (c, phi, T) on top of the base set.
 dem::Parameters with_strength(const dem::Parameters& base, const Point& x);
 

@@ -127,7 +127,7 @@ public:
     int stage = 0;                 // 0 confinement, 1 axial loading, 2 done
     std::int64_t k = 0;            // steps done in the confinement stage
     int balanced_checks = 0;
-    std::int64_t step0 = 0, axial0 = 0;
+    std::int64_t step0 = 0;
     double h0 = 0.0;               // m, height at the start of the stage
     double next_frame = 0.0, peak = 0.0, strain_at_peak = 0.0, love_at_peak = 0.0;
     std::int64_t bonds0 = 0, failures0 = 0;
