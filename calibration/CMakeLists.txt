@@ -2,11 +2,13 @@
 # failure envelopes, the evaluation history.
 add_library(calibration
   src/dataset.cpp
+  src/deformability.cpp
   src/envelope.cpp
   src/gp_optimizer.cpp
   src/history.cpp
+  src/job_pool.cpp
   src/report.cpp
   src/strength_calibration.cpp
 )
 target_include_directories(calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(calibration PUBLIC dem_io PRIVATE NLopt::nlopt verification)
+target_link_libraries(calibration PUBLIC dem_io verification PRIVATE NLopt::nlopt)

@@ -1,7 +1,8 @@
-# A small strength calibration (quick specimen, a 2-confinement target the model made itself,
-# 3 envelopes) run once as one process with 2 threads and once under mpirun with 2 ranks of one
-# thread each: history.jsonl must be the same, wall-clock fields aside.
-set(common --quick --budget 3 --start-design 2 --batch 1 --tolerance 0)
+# A small calibration (quick specimen, a 2-confinement target the model made itself; the elastic
+# stage, then 3 envelopes of the controls start) run once as one process with 2 threads and once
+# under mpirun with 2 ranks of one thread each: elastic.json and history.jsonl must be the same,
+# wall-clock fields aside.
+set(common --quick --stage all --budget 3 --start-design 2 --batch 1 --tolerance 0)
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${CALIBRATE} --make-target ${OUT}/target --quick --pressures-MPa 0,5 --out ${OUT}/make --jobs 2
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
@@ -22,7 +23,13 @@ foreach(run one two)
   file(READ ${OUT}/${run}/history.jsonl h)
   string(REGEX REPLACE "\"wall_s\":[-0-9.eE+]+" "" h "${h}")
   set(history_${run} "${h}")
+  file(READ ${OUT}/${run}/elastic.json e)
+  string(REGEX REPLACE "\"wall_s\": *[-0-9.eE+]+" "" e "${e}")
+  set(elastic_${run} "${e}")
 endforeach()
+if(NOT elastic_one STREQUAL elastic_two)
+  message(FATAL_ERROR "elastic.json differs between 1 process and 2 MPI ranks:\n${elastic_one}\n---\n${elastic_two}")
+endif()
 if(NOT history_one STREQUAL history_two)
   message(FATAL_ERROR "history.jsonl differs between 1 process and 2 MPI ranks:\n${history_one}\n---\n${history_two}")
 endif()

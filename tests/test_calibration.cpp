@@ -5,6 +5,7 @@
 #include "calibration/gp_optimizer.hpp"
 #include "calibration/history.hpp"
 #include "calibration/report.hpp"
+#include "calibration/strength_calibration.hpp"
 #include "dem/input.hpp"
 
 #include <gtest/gtest.h>
@@ -150,5 +151,68 @@ TEST(Calibration, ReadsTheTable1EnvelopeOfPeaksAlone) {
   for (const MeasuredTest* t : env) {
     EXPECT_NEAR(t->peak_sigma_1, 216.35e6 + 13.0024 * t->confining_pressure, 0.01e6);
     EXPECT_TRUE(t->file.empty());
+  }
+}
+
+// The laboratory values beside the curves: LdB's from the paper's Table 1; an impossible nu is
+// refused with its valid range.
+TEST(Calibration, ReadsTheLaboratoryValuesAndRefusesImpossibleOnes) {
+  const Dataset d = read_dataset(ROCKDEM_SOURCE_DIR "/data/ldb_granite_martin1997");
+  EXPECT_DOUBLE_EQ(d.laboratory.E, 69e9);
+  EXPECT_DOUBLE_EQ(d.laboratory.nu, 0.26);
+  EXPECT_DOUBLE_EQ(d.laboratory.brazilian, 9.3e6);
+  EXPECT_TRUE(std::isnan(d.laboratory.direct_tension));
+  const fs::path dir = scratch("laboratory");
+  std::ofstream(dir / "dataset.yaml") << "name: x\nstress_measure: sigma_1\nlaboratory: {E_GPa: 50, nu: 0.7}\n"
+                                         "tests:\n  - {confining_MPa: 0, peak_MPa: 100}\n";
+  try {
+    read_dataset(dir.string());
+    FAIL() << "nu = 0.7 was accepted";
+  } catch (const dem::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("laboratory.nu 0.7"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(-1, 0.5)"), std::string::npos) << e.what();
+  }
+}
+
+// The envelope's least-squares line: exact on points of a line, and the least-squares slope of
+// (0, 0), (1, 1), (2, 0) is 0 with intercept 1/3.
+TEST(Calibration, EnvelopeLineIsTheLeastSquaresLine) {
+  const auto [q, s] = envelope_line({0.0, 10e6, 30e6}, {200e6, 310e6, 530e6});
+  EXPECT_NEAR(q, 200e6, 1e-6);
+  EXPECT_NEAR(s, 11.0, 1e-12);
+  const auto [q2, s2] = envelope_line({0.0, 1.0, 2.0}, {0.0, 1.0, 0.0});
+  EXPECT_NEAR(q2, 1.0 / 3.0, 1e-15);
+  EXPECT_NEAR(s2, 0.0, 1e-15);
+  EXPECT_THROW(envelope_line({5.0, 5.0}, {1.0, 2.0}), std::invalid_argument);
+}
+
+// Jobs give the same results on one thread or several, each job once; a failing job's message
+// reaches the caller after the others finished.
+TEST(Calibration, JobsGiveTheSameResultsHoweverSpread) {
+  auto run = [](int jobs) {
+    std::vector<int> calls(7, 0);
+    const auto out = run_jobs<double>(
+        7, jobs, {}, [&](std::size_t i) { ++calls[i]; return std::sqrt(static_cast<double>(i)); },
+        [](double v) { return nlohmann::json(v); }, [](const nlohmann::json& j) { return j.get<double>(); });
+    for (int c : calls) EXPECT_EQ(c, 1);
+    return out;
+  };
+  EXPECT_EQ(run(1), run(3));
+  EXPECT_EQ(run(1)[4], 2.0);
+  // Rank 1 of 2 runs the odd jobs; the exchange fills the even ones.
+  JobRanks ranks{1, 2, [](std::vector<nlohmann::json>& r, const std::string&) {
+                   for (std::size_t i = 0; i < r.size(); i += 2) r[i] = -1.0;
+                 }};
+  const auto shared = run_jobs<double>(
+      4, 2, ranks, [](std::size_t i) { return static_cast<double>(i); }, [](double v) { return nlohmann::json(v); },
+      [](const nlohmann::json& j) { return j.get<double>(); });
+  EXPECT_EQ(shared, (std::vector<double>{-1.0, 1.0, -1.0, 3.0}));
+  try {
+    run_jobs<double>(
+        3, 2, {}, [](std::size_t i) -> double { if (i == 1) throw std::runtime_error("job 1 failed"); return 0.0; },
+        [](double v) { return nlohmann::json(v); }, [](const nlohmann::json& j) { return j.get<double>(); });
+    FAIL() << "the failure was lost";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "job 1 failed");
   }
 }

@@ -2,6 +2,7 @@
 // resumed it gives the same history as an uninterrupted one, with another number of jobs.
 #include "small_specimen.hpp"
 
+#include "calibration/deformability.hpp"
 #include "calibration/strength_calibration.hpp"
 #include "dem/input.hpp"
 
@@ -89,4 +90,80 @@ TEST(CalibrationRun, ResumedNloptBaselineGivesTheUninterruptedHistory) {
   s.optimizer = "direct-l";
   s.budget = 3;
   check_resume(s);
+}
+
+// The elastic stage on the small packing against a target it made itself at known micro
+// parameters (E_c 60 GPa, K_s/K_n 0.3), started from the paper's (104.7 GPa, 0.085): the DEM re-run
+// at the inverted parameters gives the target's E within 3% and nu within 0.02 (the issue's
+// acceptance). On this loose 300-sphere packing (porosity 0.44) nu hardly depends on K_s/K_n
+// (-0.01 to -0.03 over [0, 1]; the default specimen: 0.37 to 0.13), so K_s/K_n is not identified
+// and E_c follows it; E rises with K_s/K_n as Eq. 7's form says.
+TEST(CalibrationRun, ElasticStageMeetsAKnownTarget) {
+  dem::Parameters known = test_support::small_specimen();
+  known.contact.E_c = 60e9;
+  known.contact.ks_kn = 0.3;
+  const ElasticPoint target = elastic_sweep(test_support::small_packing(), known, {{60e9, 0.3}}, 2).front();
+  const DeformabilityOutcome d =
+      calibrate_deformability(test_support::small_packing(), test_support::small_specimen(), target.E, target.nu, 2);
+  EXPECT_EQ(d.sweep.size(), liao_alpha_grid().size());
+  EXPECT_NEAR(d.check.E / target.E, 1.0, 0.03);
+  EXPECT_NEAR(d.check.nu, target.nu, 0.02);
+  EXPECT_GT(d.sweep.back().E, 1.5 * d.sweep.front().E);
+  for (std::size_t i = 1; i < d.sweep.size(); ++i) EXPECT_GT(d.sweep[i].E, d.sweep[i - 1].E) << i;
+  EXPECT_TRUE(d.structure.empty());
+}
+
+// A nu beyond what K_s/K_n in [0, 1] gives is said to be out of reach with the reachable range;
+// K_s/K_n is held at 0 (the end with the highest nu), E is still met, and the structure's levers
+// are measured: a larger interaction range bonds more pairs (higher coordination).
+TEST(CalibrationRun, ElasticStageSaysWhatIsOutOfReachAndWhatTheStructureDoes) {
+  const dem::Parameters base = test_support::small_specimen();
+  auto repack = [](const dem::Parameters& q) { return dem::random_packing(q); };
+  const DeformabilityOutcome d = calibrate_deformability(test_support::small_packing(), base, 60e9, 0.45, 2, {}, {}, repack);
+  EXPECT_FALSE(d.feasible);
+  EXPECT_NE(d.reason.find("nu reachable on this packing"), std::string::npos) << d.reason;
+  EXPECT_LT(d.nu_reachable_hi, 0.45);
+  EXPECT_EQ(d.ks_kn, 0.0);
+  EXPECT_NEAR(d.check.E / 60e9, 1.0, 0.03);
+  ASSERT_EQ(d.structure.size(), 4u);
+  EXPECT_EQ(d.structure[0].parameter, "contact.interaction_range");
+  EXPECT_LT(d.structure[0].value, d.structure[1].value);
+  EXPECT_GT(d.structure[1].response.bond_coordination, d.structure[0].response.bond_coordination);
+  EXPECT_EQ(d.structure[2].parameter, "specimen.porosity");
+  for (const StructureSensitivity& v : d.structure)  // a response, or the reason there is none
+    EXPECT_TRUE(v.response.steps > 0 || !v.failure.empty()) << v.parameter << " " << v.value;
+}
+
+// The controls start on a target the model made at known (c, phi, T) = (120 MPa, 30 deg, 20 MPa),
+// started from the paper's (429 MPa, 68 deg, 34.2 MPa): T from the direct tension test lands
+// within 10% of the known T (tension is governed by T; measured 19.88 MPa), and the Newton steps
+// on the envelope's intercept and slope cut Eq. 9 by at least a third from the first envelope
+// (measured 0.180 -> 0.074). c is not recovered: from 286 to 429 MPa at phi 68 deg the envelope
+// does not change at all (no bond reaches its shear limit), the identifiability limit the
+// calibration report states.
+TEST(CalibrationRun, ControlsStartMovesEachParameterByWhatItControls) {
+  StrengthCalibrationSettings s = small_calibration();
+  s.pressures = {0.0, 5e6, 10e6};
+  dem::Parameters known = s.base;
+  known.contact.cohesion = 120e6;
+  known.contact.friction_angle = 30.0 * M_PI / 180.0;
+  known.contact.tensile_strength = 20e6;
+  s.measured_sigma_1.clear();
+  for (const EnvelopePoint& e : computed_envelope(known, test_support::small_packing(), s.pressures, 2))
+    s.measured_sigma_1.push_back(e.peak_sigma_1);
+  s.target_tensile = tensile_strength(known, test_support::small_packing(), dem::TestKind::tension);
+  s.budget = 5;
+  s.start_design = 5;
+  s.tolerance = 0.0;
+  const fs::path dir = fs::temp_directory_path() / "rockdem_calibration_controls";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  History h(dir / "history.jsonl", s.as_json(), false);
+  const StrengthCalibrationOutcome r = calibrate_strength(s, test_support::small_packing(), h, 2);
+  EXPECT_EQ(r.controls_evaluations, 5);
+  EXPECT_NEAR(r.T_start / 20e6, 1.0, 0.10);
+  EXPECT_LT(r.best.objective, 0.67 * h.evaluations()[0].objective);
+  std::cerr << "controls start: T " << r.T_start * 1e-6 << " MPa; Eq. 9 first " << h.evaluations()[0].objective
+            << ", best " << r.best.objective << " at c " << r.best.x[0] * 1e-6 << " MPa, phi "
+            << r.best.x[1] * 180.0 / M_PI << " deg\n";
 }

@@ -79,6 +79,10 @@ TEST(LiaoFit, ATargetOutsideTheSweptRangeIsNotInverted) {
   const LiaoInversion inv = invert_liao(paper_eq7(), paper_eq8(), 69e9, 0.40, 0.0, 1.0);
   EXPECT_FALSE(inv.feasible);
   EXPECT_NE(inv.reason.find("outside the swept"), std::string::npos);
+  // Held at the end whose nu is nearest 0.40 (alpha = 0: nu = 0.3744), E_c still gives 69 GPa there:
+  // E / E_c (0) = 2.43 * 0.209.
+  EXPECT_EQ(inv.ks_kn, 0.0);
+  EXPECT_NEAR(inv.E_c, 69e9 / (2.43 * 0.209), 1.0);
   EXPECT_THROW(fit_rational({0.0, 0.0, 1.0}, {1.0, 1.0, 2.0}), std::invalid_argument);
 }
 

@@ -1,6 +1,10 @@
 // calibrate: the micro parameters that make the model reproduce a measured rock (Section 4).
-//   calibrate --target DATASET --out DIR [--stage strength] [--budget N] [--batch Q] [--jobs J]
-//             [--optimizer gp|direct-l|crs2] [--resume] [--quick] [--set key=value]... [--packing FILE]
+//   calibrate --target DATASET --out DIR [--stage elastic|strength|all] [--budget N] [--batch Q] [--jobs J]
+//             [--optimizer gp|direct-l|crs2] [--start controls|lhs] [--noise-packings R] [--resume]
+//             [--quick] [--set key=value]... [--packing FILE]
+// Deformability (Section 4.1, --stage elastic or all): E_c and K_s/K_n for the target's E and nu
+// (its laboratory: map, or --E-GPa/--nu) by the Liao sweep and fit (calibration/deformability.hpp),
+// written to DIR/elastic.json; with all, the strength stage runs with them.
 // Strength (Section 4.2): c, phi and T minimising Eq. 9 over the target's envelope (its tests with
 // use: envelope), the other parameters from the input (defaults: the paper's). Every evaluation is
 // appended to DIR/history.jsonl as it finishes; --resume continues a killed calibration without
@@ -9,6 +13,7 @@
 // threads); every rank replays the same optimiser on the same results, rank 0 writes the files, and
 // the history is the same whatever K.
 #include "calibration/dataset.hpp"
+#include "calibration/deformability.hpp"
 #include "calibration/history.hpp"
 #include "calibration/report.hpp"
 #include "calibration/strength_calibration.hpp"
@@ -23,6 +28,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -47,11 +53,11 @@ std::string describe(const calibration::Point& x) {
   return os.str();
 }
 
-// Every rank's results to every rank: each sends its own entries as JSON (exact for doubles).
-void exchange_results(std::vector<calibration::EnvelopePoint>& points, const std::string& error, int rank, int size) {
-  nlohmann::json mine = {{"error", error}, {"points", nlohmann::json::array()}};
-  for (std::size_t i = static_cast<std::size_t>(rank); i < points.size(); i += static_cast<std::size_t>(size))
-    mine["points"].push_back({{"index", i}, {"point", calibration::point_to_json(points[i])}});
+// Every rank's results to every rank: each sends the entries it owns (calibration::JobRanks::owns).
+void exchange_results(std::vector<nlohmann::json>& results, const std::string& error, int rank, int size) {
+  nlohmann::json mine = {{"error", error}, {"results", nlohmann::json::array()}};
+  for (std::size_t i = static_cast<std::size_t>(rank); i < results.size(); i += static_cast<std::size_t>(size))
+    mine["results"].push_back({{"index", i}, {"result", results[i]}});
   const std::string text = mine.dump();
   int length = static_cast<int>(text.size());
   std::vector<int> lengths(size), offsets(size, 0);
@@ -64,8 +70,7 @@ void exchange_results(std::vector<calibration::EnvelopePoint>& points, const std
     const std::string why = theirs.at("error").get<std::string>();
     if (!why.empty()) throw std::runtime_error(r == rank ? why : "rank " + std::to_string(r) + ": " + why);
     if (r == rank) continue;
-    for (const auto& e : theirs.at("points"))
-      points[e.at("index").get<std::size_t>()] = calibration::point_from_json(e.at("point"));
+    for (const auto& e : theirs.at("results")) results[e.at("index").get<std::size_t>()] = e.at("result");
   }
 }
 
@@ -104,7 +109,19 @@ int run(int argc, char** argv, const MpiSession& mpi) {
   std::vector<double> c_range{20, 1000}, phi_range{0, 80}, t_range{5, 100};
   app.add_option("--target", target, "dataset directory or its dataset.yaml (data/<name>)");
   app.add_option("--out,-o", out, "output directory (history.jsonl, result.json, packing.csv)")->capture_default_str();
-  app.add_option("--stage", stage, "strength (elastic: not yet; see the README)")->check(CLI::IsMember({"strength", "elastic", "all"}));
+  app.add_option("--stage", stage, "elastic (E_c, K_s/K_n from E, nu), strength (c, phi, T from the envelope) or all (both, in order)")
+      ->check(CLI::IsMember({"strength", "elastic", "all"}))->capture_default_str();
+  std::string start = "controls";
+  int noise_packings = 3;
+  double E_GPa = NAN, nu_target = NAN;
+  app.add_option("--start", start, "controls (T from the tensile test, c and phi by Newton steps on the envelope's "
+                                   "intercept and slope) or lhs (space-filling only)")
+      ->check(CLI::IsMember({"controls", "lhs"}))->capture_default_str();
+  app.add_option("--noise-packings", noise_packings, "packings the objective's scatter is measured over at the start's "
+                                                     "best point (1: not measured)")
+      ->check(CLI::Range(1, 20))->capture_default_str();
+  app.add_option("--E-GPa", E_GPa, "target Young's modulus of the elastic stage (default: the dataset's laboratory.E_GPa)");
+  app.add_option("--nu", nu_target, "target Poisson's ratio of the elastic stage (default: the dataset's laboratory.nu)");
   app.add_option("--budget", budget, "envelopes at most")->check(CLI::Range(1, 100000))->capture_default_str();
   app.add_option("--start-design", design, "space-filling envelopes before the first proposal")->check(CLI::Range(1, 1000))->capture_default_str();
   app.add_option("--optimizer", optimizer, "gp (batch Bayesian, on Eigen) or the NLopt baselines direct-l, crs2")
@@ -131,9 +148,6 @@ int run(int argc, char** argv, const MpiSession& mpi) {
     return app.exit(e);
   }
   try {
-    if (stage != "strength")
-      throw dem::InputError("calibrate: --stage " + stage + " is not implemented yet (only strength); the deformability "
-                            "inversion is verify --suite elastic's Liao fit");
     if (target.empty() == make_target.empty())
       throw dem::InputError("calibrate: give --target DATASET (calibrate) or --make-target DIR (write a dataset)");
     pair_of(c_range, "--c-MPa");
@@ -143,6 +157,12 @@ int run(int argc, char** argv, const MpiSession& mpi) {
       throw dem::InputError("calibrate: bounds must keep c > 0, 0 <= phi < 90 deg, T > 0");
     // Everything that can be refused is checked before a file is written.
     const calibration::Dataset data = target.empty() ? calibration::Dataset{} : calibration::read_dataset(target);
+    const bool elastic_stage = stage != "strength", strength_stage = stage != "elastic";
+    if (std::isnan(E_GPa)) E_GPa = data.laboratory.E * 1e-9;
+    if (std::isnan(nu_target)) nu_target = data.laboratory.nu;
+    if (!target.empty() && elastic_stage && (!(E_GPa > 0.0) || !(nu_target > -1.0 && nu_target < 0.5)))
+      throw dem::InputError("calibrate: --stage " + stage + " needs the target's E (> 0 GPa) and nu (in (-1, 0.5)): give "
+                            "them in the dataset's laboratory: {E_GPa, nu} or as --E-GPa and --nu");
     if (!target.empty()) calibration::check_budget(budget, design, optimizer);
     // An envelope point is a peak: the tests run to 3% axial strain unless the input says otherwise
     // (the default 1% stopped the quick specimen's tests at p >= 20 MPa before their peak).
@@ -152,7 +172,7 @@ int run(int argc, char** argv, const MpiSession& mpi) {
       overrides.insert(overrides.begin(), {"specimen.particles=300", "specimen.diameter_mm=8", "specimen.height_mm=16",
                                            "specimen.porosity=0.44", "specimen.max_overlap_ratio=0.08"});
     }
-    const dem::Parameters base = dem::read_parameters("", overrides);
+    dem::Parameters base = dem::read_parameters("", overrides);
     const fs::path dir(out);
     fs::create_directories(dir);
     dem::Particles packing;
@@ -172,8 +192,8 @@ int run(int argc, char** argv, const MpiSession& mpi) {
     }
     if (root && (!fs::exists(saved) || !packing_file.empty())) dem::save_packing(saved.string(), packing, base.specimen);
     calibration::JobRanks ranks{mpi.rank, mpi.size,
-                                [&](std::vector<calibration::EnvelopePoint>& points, const std::string& error) {
-                                  exchange_results(points, error, mpi.rank, mpi.size);
+                                [&](std::vector<nlohmann::json>& results, const std::string& error) {
+                                  exchange_results(results, error, mpi.rank, mpi.size);
                                 }};
     if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     if (!make_target.empty()) {
@@ -183,12 +203,62 @@ int run(int argc, char** argv, const MpiSession& mpi) {
         pressures.push_back(p * 1e6);
       }
       const auto points = calibration::computed_envelope(base, packing, pressures, jobs, {}, ranks);
+      // What a laboratory would report beside the curves, measured on the model: the elastic
+      // stage's E and nu, and the direct tensile strength the controls start uses.
+      calibration::LaboratoryValues lab;
+      const calibration::ElasticPoint elastic =
+          calibration::elastic_sweep(packing, base, {{base.contact.E_c, base.contact.ks_kn}}, jobs, ranks).front();
+      lab.E = elastic.E;
+      lab.nu = elastic.nu;
+      lab.direct_tension = calibration::tensile_strength(base, packing, dem::TestKind::tension);
       if (root) calibration::write_dataset(make_target, "synthetic_" + fs::path(make_target).filename().string(), base, points,
-                                 calibration::packing_fingerprint(packing));
+                                 calibration::packing_fingerprint(packing), lab);
       if (root) std::cout << "wrote " << (fs::path(make_target) / "dataset.yaml").string() << " (" << points.size()
                 << " tests at " << describe({base.contact.cohesion, base.contact.friction_angle, base.contact.tensile_strength})
                 << ")\n";
       return 0;
+    }
+
+    if (elastic_stage) {
+      const nlohmann::json elastic_settings = {
+          {"target", data.name}, {"E_target_Pa", E_GPa * 1e9}, {"nu_target", nu_target},
+          {"base_parameters", nlohmann::json::parse(dem::parameters_as_json(base))},
+          {"packing", calibration::packing_fingerprint(packing)}};
+      const fs::path file = dir / "elastic.json";
+      nlohmann::json result;
+      if (fs::exists(file)) {
+        if (!resume)
+          throw dem::InputError("calibrate: " + file.string() + " exists; give --resume to continue, or another --out");
+        std::ifstream in(file);
+        result = nlohmann::json::parse(in, nullptr, false);
+        if (result.is_discarded() || result.value("settings", nlohmann::json()) != elastic_settings)
+          throw dem::InputError("calibrate: " + file.string() + " was written with other settings; use another --out");
+        say << "resuming: the elastic stage in " << file.string() << " is done\n";
+      } else {
+        say << "elastic stage: Liao sweep of K_s/K_n on " << packing.size() << " spheres for E " << E_GPa << " GPa, nu "
+            << nu_target << "\n";
+        auto told = [&](const calibration::ElasticPoint& e) {
+          say << std::setprecision(4) << "  E_c " << e.E_c * 1e-9 << " GPa, K_s/K_n " << e.ks_kn << ": E " << e.E * 1e-9
+              << " GPa, nu " << e.nu << " (" << std::setprecision(3) << e.wall_s << " s)\n";
+        };
+        auto repack = [&](const dem::Parameters& q) { return dem::make_specimen(q); };
+        const calibration::DeformabilityOutcome d =
+            calibration::calibrate_deformability(packing, base, E_GPa * 1e9, nu_target, jobs, ranks, told, repack);
+        result = calibration::to_json(d);
+        result["settings"] = elastic_settings;
+        if (root) dem::write_json_file(file, result);
+      }
+      base.contact.E_c = result.at("E_c_Pa").get<double>();
+      base.contact.ks_kn = result.at("ks_kn").get<double>();
+      say << std::setprecision(4) << "elastic stage: E_c " << base.contact.E_c * 1e-9 << " GPa, K_s/K_n "
+          << base.contact.ks_kn << " -> E " << result["check"]["E_Pa"].get<double>() * 1e-9 << " GPa, nu "
+          << result["check"]["nu"].get<double>()
+          << (result["feasible"].get<bool>() ? "" : " (nu out of reach: " + result["reason"].get<std::string>() + ")")
+          << "\n";
+      if (root && !strength_stage)
+        std::cout << "wrote " << file.string() << " (E error " << 100.0 * result["E_error_relative"].get<double>()
+                  << "%, nu error " << result["nu_error"].get<double>() << ")\n";
+      if (!strength_stage) return 0;
     }
 
     calibration::StrengthCalibrationSettings s;
@@ -204,6 +274,15 @@ int run(int argc, char** argv, const MpiSession& mpi) {
     s.batch = batch;
     s.tolerance = tolerance;
     s.optimizer = optimizer;
+    s.start = start;
+    s.noise_packings = noise_packings;
+    if (std::isfinite(data.laboratory.direct_tension)) {
+      s.target_tensile = data.laboratory.direct_tension;
+      s.tensile_test = dem::TestKind::tension;
+    } else if (std::isfinite(data.laboratory.brazilian)) {
+      s.target_tensile = data.laboratory.brazilian;
+      s.tensile_test = dem::TestKind::brazilian;
+    }
     s.base = base;
     s.packing_fingerprint = calibration::packing_fingerprint(packing);
     s.extra = {{"overrides", overrides}, {"quick", quick}};
@@ -241,7 +320,15 @@ int run(int argc, char** argv, const MpiSession& mpi) {
                 << std::setprecision(4) << best.objective << " at evaluation " << best.index + 1 << "; ETA "
                 << std::setprecision(3) << eta << " s (upper bound)\n";
     };
-    const calibration::StrengthCalibrationOutcome r = calibration::calibrate_strength(s, packing, history, jobs, progress, ranks);
+    // Replicate k for the scatter: the input's specimen with seed + k.
+    auto replicate = [&](int k) {
+      dem::Parameters q = base;
+      q.specimen.file.clear();
+      q.specimen.seed = base.specimen.seed + static_cast<std::uint64_t>(k);
+      return dem::make_specimen(q);
+    };
+    const calibration::StrengthCalibrationOutcome r =
+        calibration::calibrate_strength(s, packing, history, jobs, progress, ranks, replicate);
     if (!root) return r.converged ? 0 : 4;
     nlohmann::json points = calibration::to_json(r.best)["points"];
     dem::write_json_file(dir / "result.json",
@@ -253,6 +340,15 @@ int run(int argc, char** argv, const MpiSession& mpi) {
                           {"evaluations", r.evaluations},
                           {"converged", r.converged},
                           {"on_bounds", calibration::parameters_on_bounds(s, r.best.x)},
+                          {"start", {{"kind", start},
+                                     {"tensile_test", s.tensile_test == dem::TestKind::brazilian ? "brazilian" : "tension"},
+                                     {"target_tensile_MPa", std::isfinite(s.target_tensile) ? nlohmann::json(s.target_tensile * 1e-6) : nlohmann::json()},
+                                     {"tensile_at_base_MPa", std::isfinite(r.tensile_at_base) ? nlohmann::json(r.tensile_at_base * 1e-6) : nlohmann::json()},
+                                     {"T_start_MPa", std::isfinite(r.T_start) ? nlohmann::json(r.T_start * 1e-6) : nlohmann::json()},
+                                     {"controls_evaluations", r.controls_evaluations}}},
+                          {"noise", {{"packings", noise_packings}, {"objectives", r.noise_objectives},
+                                     {"sd", std::isfinite(r.noise_sd) ? nlohmann::json(r.noise_sd) : nlohmann::json()},
+                                     {"sd_ln", std::isfinite(r.noise_sd_ln) ? nlohmann::json(r.noise_sd_ln) : nlohmann::json()}}},
                           {"tolerance", tolerance},
                           {"settings", s.as_json()}});
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

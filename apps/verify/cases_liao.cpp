@@ -6,6 +6,7 @@
 // E = 69 GPa, nu = 0.26 (Table 1), re-run on the DEM, which must land within 3% of E and 0.01 of nu.
 #include "suite.hpp"
 
+#include "calibration/deformability.hpp"
 #include "verification/liao_fit.hpp"
 #include "verification/micromechanics.hpp"
 
@@ -19,31 +20,25 @@ void liao_cases(Suite& suite, Context& ctx) {
   const auto t0 = std::chrono::steady_clock::now();
   const Specimen& sp = ctx.specimens.front();
   const double Ec0 = ctx.p.contact.E_c, a0 = ctx.p.contact.ks_kn;
-  const std::vector<double> alphas = {0.0, 0.085, 0.2, 0.4, 0.7, 1.0};
+  const std::vector<double> alphas = calibration::liao_alpha_grid();
   const std::vector<double> scales = {0.5, 1.0, 1.5};
-  struct Point {
-    double E_c, alpha, E, nu;
-  };
-  std::vector<Point> points;
-  auto probe = [&](double E_c, double alpha) {
-    dem::Parameters p = ctx.p;
-    p.contact.E_c = E_c;
-    p.contact.ks_kn = alpha;
-    const verification::ElasticProbeResult r = verification::elastic_compression(sp.packing, p, ctx.deformable_platens);
-    points.push_back({E_c, alpha, r.platen.E, r.platen.nu});
-    std::cerr << "  liao sweep: E_c " << E_c * 1e-9 << " GPa, K_s/K_n " << alpha << ": E " << r.platen.E * 1e-9
-              << " GPa, nu " << r.platen.nu << " (" << r.wall_s << " s)" << std::endl;
-  };
+  std::vector<std::pair<double, double>> sweep;  // (E_c, K_s/K_n)
   for (const double s : scales) {
     if (ctx.quick) {
-      probe(s * Ec0, a0);
+      sweep.emplace_back(s * Ec0, a0);
     } else {
-      for (const double a : alphas) probe(s * Ec0, a);
+      for (const double a : alphas) sweep.emplace_back(s * Ec0, a);
     }
   }
   if (ctx.quick)
     for (const double a : alphas)
-      if (a != a0) probe(Ec0, a);
+      if (a != a0) sweep.emplace_back(Ec0, a);
+  using Point = calibration::ElasticPoint;
+  const std::vector<Point> points =
+      calibration::elastic_sweep(sp.packing, ctx.p, sweep, 1, {}, [](const Point& q) {
+        std::cerr << "  liao sweep: E_c " << q.E_c * 1e-9 << " GPa, K_s/K_n " << q.ks_kn << ": E " << q.E * 1e-9
+                  << " GPa, nu " << q.nu << " (" << q.wall_s << " s)" << std::endl;
+      }, ctx.deformable_platens);
   const double t_sweep = since(t0);
 
   // E linear in E_c, nu independent of E_c: at each K_s/K_n swept over E_c.
@@ -51,7 +46,7 @@ void liao_cases(Suite& suite, Context& ctx) {
   for (const double a : alphas) {
     std::vector<double> ratio, nu;
     for (const Point& q : points)
-      if (q.alpha == a) {
+      if (q.ks_kn == a) {
         ratio.push_back(q.E / q.E_c);
         nu.push_back(q.nu);
       }
@@ -73,7 +68,7 @@ void liao_cases(Suite& suite, Context& ctx) {
     for (std::size_t c = 0; c < f.ks.size(); ++c) f.ks[c] = a * f.kn[c];
     const verification::IsotropicEstimate v = verification::voigt_estimate(f.normals, f.lengths, f.kn, f.ks, f.volume);
     for (const Point& q : points)
-      if (q.alpha == a && q.E_c == Ec0) {
+      if (q.ks_kn == a && q.E_c == Ec0) {
         std::ostringstream name;
         name << "random_packing_E_below_voigt_ks_kn_" << a;
         suite.add({name.str(), "E (Pa), frictionless rigid platens", v.E_z,
@@ -85,7 +80,7 @@ void liao_cases(Suite& suite, Context& ctx) {
   std::vector<double> al, e_ratio, nu;
   double mean_ratio = 0.0;
   for (const Point& q : points) {
-    al.push_back(q.alpha);
+    al.push_back(q.ks_kn);
     e_ratio.push_back(q.E / q.E_c);
     nu.push_back(q.nu);
     mean_ratio += q.E / q.E_c / static_cast<double>(points.size());
@@ -108,23 +103,14 @@ void liao_cases(Suite& suite, Context& ctx) {
   // the range nearest to it (E is still inverted and checked) and the nu miss is reported, not
   // judged: it is a limit of the model, not of the fit.
   const double E_target = 69e9, nu_target = 0.26;
-  verification::LiaoInversion inv =
+  const verification::LiaoInversion inv =
       verification::invert_liao(fit_E.form, fit_nu.form, E_target, nu_target, alphas.front(), alphas.back());
-  std::string how;
-  if (inv.feasible) {
-    std::ostringstream o;
+  std::ostringstream o;
+  if (inv.feasible)
     o << "inverted fits: E_c = " << inv.E_c * 1e-9 << " GPa, K_s/K_n = " << inv.ks_kn << " (paper: 104.7 GPa, 0.085)";
-    how = o.str();
-  } else {
-    const double a_near = std::abs(fit_nu.form(alphas.front()) - nu_target) < std::abs(fit_nu.form(alphas.back()) - nu_target)
-                              ? alphas.front() : alphas.back();
-    const std::string reason = inv.reason;
-    inv.ks_kn = a_near;
-    inv.E_c = E_target / fit_E.form(a_near);
-    std::ostringstream o;
-    o << "nu target out of reach (" << reason << "); K_s/K_n held at " << a_near << ", E_c = " << inv.E_c * 1e-9 << " GPa";
-    how = o.str();
-  }
+  else
+    o << "nu target out of reach (" << inv.reason << "); K_s/K_n held at " << inv.ks_kn << ", E_c = " << inv.E_c * 1e-9 << " GPa";
+  const std::string how = o.str();
   const auto t1 = std::chrono::steady_clock::now();
   dem::Parameters pi = ctx.p;
   pi.contact.E_c = inv.E_c;
@@ -138,7 +124,7 @@ void liao_cases(Suite& suite, Context& ctx) {
 
   nlohmann::json pts = nlohmann::json::array();
   for (const Point& q : points)
-    pts.push_back({{"E_c_GPa", q.E_c * 1e-9}, {"ks_kn", q.alpha}, {"E_GPa", q.E * 1e-9}, {"nu", q.nu}});
+    pts.push_back({{"E_c_GPa", q.E_c * 1e-9}, {"ks_kn", q.ks_kn}, {"E_GPa", q.E * 1e-9}, {"nu", q.nu}});
   ctx.data["liao"] = {{"points", pts},
                       {"fit_E_over_Ec", {{"p0", fit_E.form.p0}, {"p1", fit_E.form.p1}, {"p2", fit_E.form.p2},
                                          {"rms", fit_E.rms_residual}, {"max_abs", fit_E.max_abs_residual}, {"converged", fit_E.converged}}},

@@ -86,6 +86,20 @@ Dataset read_dataset(const std::string& path_in) {
     if (d.stress_measure != "deviator" && d.stress_measure != "sigma_1")
       throw InputError("dataset: '" + path.string() + "' stress_measure '" + d.stress_measure +
                        "': valid deviator | sigma_1");
+    if (const YAML::Node lab = y["laboratory"]) {
+      if (!lab.IsMap()) throw InputError("dataset: '" + path.string() + "' laboratory must be a map of values");
+      auto value = [&](const char* key, double scale, double lo, double hi, const char* range) {
+        if (!lab[key]) return static_cast<double>(NAN);
+        const double v = lab[key].as<double>();
+        if (!std::isfinite(v) || !(v > lo && v < hi))
+          throw InputError("dataset: '" + path.string() + "' laboratory." + key + " " + std::to_string(v) + ": valid " + range);
+        return v * scale;
+      };
+      d.laboratory.E = value("E_GPa", 1e9, 0.0, INFINITY, "(0, inf)");
+      d.laboratory.nu = value("nu", 1.0, -1.0, 0.5, "(-1, 0.5)");
+      d.laboratory.direct_tension = value("direct_tension_MPa", 1e6, 0.0, INFINITY, "(0, inf)");
+      d.laboratory.brazilian = value("brazilian_MPa", 1e6, 0.0, INFINITY, "(0, inf)");
+    }
     if (!y["tests"] || !y["tests"].IsSequence() || y["tests"].size() == 0)
       throw InputError("dataset: '" + path.string() + "' lists no tests");
     for (const YAML::Node& n : y["tests"]) {
@@ -120,7 +134,8 @@ Dataset read_dataset(const std::string& path_in) {
 }
 
 void write_dataset(const std::string& dir_in, const std::string& name, const dem::Parameters& p,
-                   const std::vector<EnvelopePoint>& points, const std::string& packing) {
+                   const std::vector<EnvelopePoint>& points, const std::string& packing,
+                   const LaboratoryValues& laboratory) {
   const fs::path dir(dir_in);
   fs::create_directories(dir);
   std::ofstream y(dir / "dataset.yaml");
@@ -130,8 +145,26 @@ void write_dataset(const std::string& dir_in, const std::string& name, const dem
     << "source: computed with c " << p.contact.cohesion * 1e-6 << " MPa, phi " << p.contact.friction_angle * 180.0 / M_PI
     << " deg, T " << p.contact.tensile_strength * 1e-6 << " MPa on the packing " << packing << "\n"
     << "known: {c_MPa: " << p.contact.cohesion * 1e-6 << ", phi_deg: " << p.contact.friction_angle * 180.0 / M_PI
-    << ", T_MPa: " << p.contact.tensile_strength * 1e-6 << "}\n"
-    << "stress_measure: sigma_1\ntests:\n";
+    << ", T_MPa: " << p.contact.tensile_strength * 1e-6 << ", E_c_GPa: " << p.contact.E_c * 1e-9
+    << ", ks_kn: " << p.contact.ks_kn << "}\n";
+  std::vector<std::string> lab;
+  auto put = [&lab](const char* key, double v) {
+    if (!std::isfinite(v)) return;
+    std::ostringstream os;
+    os.precision(17);
+    os << key << ": " << v;
+    lab.push_back(os.str());
+  };
+  put("E_GPa", laboratory.E * 1e-9);
+  put("nu", laboratory.nu);
+  put("direct_tension_MPa", laboratory.direct_tension * 1e-6);
+  put("brazilian_MPa", laboratory.brazilian * 1e-6);
+  if (!lab.empty()) {
+    y << "# E, nu: the elastic probe (verify's Liao measure); direct tension: the peak of a tension test\nlaboratory: {";
+    for (std::size_t i = 0; i < lab.size(); ++i) y << (i ? ", " : "") << lab[i];
+    y << "}\n";
+  }
+  y << "stress_measure: sigma_1\ntests:\n";
   for (const EnvelopePoint& e : points) {
     const std::string file = "p" + std::to_string(static_cast<int>(std::lround(e.confining_pressure * 1e-6))) + ".csv";
     std::ofstream c(dir / file);

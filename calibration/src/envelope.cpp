@@ -3,14 +3,10 @@
 #include "dem/bonded_specimen.hpp"
 #include "dem/laboratory_test.hpp"
 
-#include <omp.h>
+#include "calibration/history.hpp"
 
-#include <atomic>
 #include <cmath>
-#include <exception>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 
 namespace calibration {
 
@@ -50,42 +46,9 @@ std::vector<EnvelopePoint> computed_envelope(const dem::Parameters& p, const dem
                                              const std::vector<double>& pressures, int jobs,
                                              const std::function<void(const EnvelopePoint&)>& progress,
                                              const JobRanks& ranks) {
-  std::vector<EnvelopePoint> out(pressures.size());
-  std::vector<std::size_t> mine;
-  for (std::size_t i = static_cast<std::size_t>(ranks.rank); i < pressures.size(); i += static_cast<std::size_t>(ranks.size))
-    mine.push_back(i);
-  std::atomic<std::size_t> next{0};
-  std::mutex report;
-  std::exception_ptr error;
-  auto worker = [&] {
-    omp_set_num_threads(1);  // one engine thread per job: the jobs fill the cores
-    for (std::size_t m = next++; m < mine.size(); m = next++) {
-      const std::size_t i = mine[m];
-      try {
-        out[i] = run_point(p, packing, pressures[i]);
-        std::lock_guard<std::mutex> lock(report);
-        if (progress) progress(out[i]);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(report);
-        if (!error) error = std::current_exception();
-      }
-    }
-  };
-  const int n = std::max(1, std::min<int>(jobs, static_cast<int>(mine.size())));
-  std::vector<std::thread> threads;
-  for (int t = 0; t < n; ++t) threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
-  if (ranks.size > 1) {
-    std::string why;
-    if (error) try {
-        std::rethrow_exception(error);
-      } catch (const std::exception& e) {
-        why = e.what();
-      }
-    ranks.exchange(out, why);
-  }
-  if (error) std::rethrow_exception(error);
-  return out;
+  return run_jobs<EnvelopePoint>(
+      pressures.size(), jobs, ranks, [&](std::size_t i) { return run_point(p, packing, pressures[i]); }, point_to_json,
+      point_from_json, progress);
 }
 
 }  // namespace calibration

@@ -70,7 +70,7 @@ double expected_improvement(const Gp& gp, const Vector& x, double best) {
 
 // The surrogate models ln(f + log_offset): Eq. 9 spans orders of magnitude between a corner of the
 // box and the optimum, and a Gaussian process of f itself spends its resolution on the corners.
-constexpr double log_offset = 1e-3;
+constexpr double log_offset = gp_log_offset;
 
 struct Scaled {
   Matrix X;
@@ -96,9 +96,11 @@ Scaled scale(const std::vector<Point>& x, const std::vector<double>& f, const Po
   return s;
 }
 
-// Maximum marginal likelihood over length scales in [0.05, 2] and noise in [1e-6, 0.3] (log-uniform
-// random search, then the best point refined by coordinate steps).
-Gp fitted(const Scaled& s, std::uint64_t seed) {
+// Maximum marginal likelihood over length scales in [0.05, 2] and noise in [noise_floor, 0.3]
+// (log-uniform random search, then the best point refined by coordinate steps). The floor is the
+// measured scatter's variance in the standardised units (1e-6 when none was measured).
+Gp fitted(const Scaled& s, std::uint64_t seed, double measured_sd_ln) {
+  const double floor_ln = std::log(std::clamp(std::pow(measured_sd_ln / s.sd, 2.0), 1e-6, 0.3));
   const Eigen::Index d = s.X.cols();
   Random random(seed);
   // A Gp is only copied once fitted: Eigen's LLT leaves its status unset until compute() (copying
@@ -119,12 +121,12 @@ Gp fitted(const Scaled& s, std::uint64_t seed) {
     return l;
   };
   Vector best_len = Vector::Constant(d, std::log(0.3));
-  double best_noise = std::log(1e-3);
+  double best_noise = std::max(floor_ln, std::log(1e-3));
   double best = likelihood(best_len, best_noise);
   for (int trial = 0; trial < 150; ++trial) {
     Vector l(d);
     for (Eigen::Index k = 0; k < d; ++k) l(k) = std::log(0.05) + random.uniform() * (std::log(2.0) - std::log(0.05));
-    const double nz = std::log(1e-6) + random.uniform() * (std::log(0.3) - std::log(1e-6));
+    const double nz = floor_ln + random.uniform() * (std::log(0.3) - floor_ln);
     const double v = likelihood(l, nz);
     if (v > best) {
       best = v;
@@ -138,7 +140,7 @@ Gp fitted(const Scaled& s, std::uint64_t seed) {
         Vector l = best_len;
         double nz = best_noise;
         if (k < d) l(k) = std::clamp(l(k) + sign * step, std::log(0.05), std::log(2.0));
-        else nz = std::clamp(nz + sign * 3.0 * step, std::log(1e-6), std::log(0.3));
+        else nz = std::clamp(nz + sign * 3.0 * step, floor_ln, std::log(0.3));
         const double v = likelihood(l, nz);
         if (v > best) {
           best = v;
@@ -227,7 +229,7 @@ std::vector<Point> GpOptimizer::space_filling(int n) const {
 
 std::vector<Point> GpOptimizer::propose(const std::vector<Point>& x, const std::vector<double>& f, int q) const {
   const Scaled s = scale(x, f, lower_, upper_);
-  Gp gp = fitted(s, seed_ + x.size());
+  Gp gp = fitted(s, seed_ + x.size(), noise_sd_ln_);
   Random random(seed_ * 7919 + x.size());
   std::vector<Point> out;
   for (int b = 0; b < q; ++b) {
@@ -270,7 +272,7 @@ std::vector<Point> GpOptimizer::propose(const std::vector<Point>& x, const std::
 GpOptimizer::Prediction GpOptimizer::predict(const std::vector<Point>& x, const std::vector<double>& f,
                                              const Point& at) const {
   const Scaled s = scale(x, f, lower_, upper_);
-  const Gp gp = fitted(s, seed_ + x.size());
+  const Gp gp = fitted(s, seed_ + x.size(), noise_sd_ln_);
   Vector u(static_cast<Eigen::Index>(at.size()));
   for (std::size_t k = 0; k < at.size(); ++k) u(k) = (at[k] - lower_[k]) / (upper_[k] - lower_[k]);
   double m, v;

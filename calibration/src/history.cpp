@@ -31,7 +31,8 @@ EnvelopePoint point_from_json(const json& p) {
 json to_json(const Evaluation& e) {
   json points = json::array();
   for (const EnvelopePoint& p : e.points) points.push_back(point_to_json(p));
-  return {{"evaluation", e.index}, {"x", e.x}, {"objective", e.objective}, {"points", points}, {"wall_s", e.wall_s}};
+  return {{"evaluation", e.index}, {"x", e.x}, {"objective", e.objective}, {"points", points}, {"wall_s", e.wall_s},
+          {"packing", e.packing}};
 }
 
 Evaluation evaluation_from_json(const json& j) {
@@ -40,6 +41,7 @@ Evaluation evaluation_from_json(const json& j) {
   e.x = j.at("x").get<std::vector<double>>();
   e.objective = j.at("objective").get<double>();
   e.wall_s = j.at("wall_s").get<double>();
+  e.packing = j.value("packing", 0);
   for (const json& p : j.at("points")) e.points.push_back(point_from_json(p));
   return e;
 }

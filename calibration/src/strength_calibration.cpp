@@ -1,10 +1,16 @@
 #include "calibration/strength_calibration.hpp"
 
+#include "dem/bonded_specimen.hpp"
 #include "dem/input.hpp"
+#include "dem/laboratory_test.hpp"
+
+#include <Eigen/Dense>
 
 #include <nlopt.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <sstream>
 
@@ -23,6 +29,11 @@ nlohmann::json StrengthCalibrationSettings::as_json() const {
           {"batch", batch},
           {"tolerance", tolerance},
           {"optimizer", optimizer},
+          {"start", start},
+          {"target_tensile_Pa", std::isfinite(target_tensile) ? nlohmann::json(target_tensile) : nlohmann::json()},
+          {"tensile_test", tensile_test == dem::TestKind::brazilian ? "brazilian" : "tension"},
+          {"newton_steps", newton_steps},
+          {"noise_packings", noise_packings},
           {"seed", seed},
           {"base_parameters", nlohmann::json::parse(dem::parameters_as_json(base))},
           {"packing", packing_fingerprint},
@@ -61,9 +72,9 @@ namespace {
 // computed and appended.
 double evaluate(const StrengthCalibrationSettings& s, const dem::Particles& packing, History& history, int jobs,
                 int index, const Point& x, const std::function<void(const Evaluation&, const Evaluation&)>& progress,
-                const std::function<Evaluation()>& best_of, const JobRanks& ranks) {
+                const std::function<Evaluation()>& best_of, const JobRanks& ranks, int packing_index = 0) {
   if (index < static_cast<int>(history.evaluations().size())) {
-    if (history.evaluations()[index].x != x)
+    if (history.evaluations()[index].x != x || history.evaluations()[index].packing != packing_index)
       throw dem::InputError("calibrate: the history's evaluation " + std::to_string(index) +
                             " is not the point this calibration proposes there; it was not written by this program "
                             "with these settings");
@@ -73,6 +84,7 @@ double evaluate(const StrengthCalibrationSettings& s, const dem::Particles& pack
   Evaluation e;
   e.index = index;
   e.x = x;
+  e.packing = packing_index;
   e.points = computed_envelope(with_strength(s.base, e.x), packing, s.pressures, jobs, {}, ranks);
   std::vector<double> simulated;
   for (const EnvelopePoint& p : e.points) simulated.push_back(p.peak_sigma_1);
@@ -144,52 +156,171 @@ void check_budget(int budget, int start_design, const std::string& optimizer) {
                           std::to_string(start_design) + " envelopes (--start-design)");
 }
 
+std::pair<double, double> envelope_line(const std::vector<double>& p, const std::vector<double>& sigma_1) {
+  const std::size_t n = p.size();
+  if (n != sigma_1.size() || n < 2) throw std::invalid_argument("envelope_line: needs two or more points");
+  double mp = 0.0, ms = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mp += p[i] / static_cast<double>(n);
+    ms += sigma_1[i] / static_cast<double>(n);
+  }
+  double spp = 0.0, sps = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    spp += (p[i] - mp) * (p[i] - mp);
+    sps += (p[i] - mp) * (sigma_1[i] - ms);
+  }
+  if (!(spp > 0.0)) throw std::invalid_argument("envelope_line: the confinements are all equal");
+  const double slope = sps / spp;
+  return {ms - slope * mp, slope};
+}
+
+double tensile_strength(const dem::Parameters& p_in, const dem::Particles& packing, dem::TestKind kind) {
+  dem::Parameters p = p_in;
+  p.test.type = kind;
+  p.test.confining_pressure = 0.0;
+  auto sim = dem::make_bonded_simulation(packing, p);
+  return dem::run_laboratory_test(*sim, p).axial.tensile_strength;
+}
+
 StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings& s, const dem::Particles& packing,
                                               History& history, int jobs,
                                               const std::function<void(const Evaluation&, const Evaluation&)>& progress,
-                                              const JobRanks& ranks) {
+                                              const JobRanks& ranks, const std::function<dem::Particles(int)>& replicate) {
   check_budget(s.budget, s.start_design, s.optimizer);
+  if (s.start != "controls" && s.start != "lhs")
+    throw dem::InputError("calibrate: --start " + s.start + ": valid controls | lhs");
+  if (s.noise_packings > 1 && !replicate)
+    throw std::invalid_argument("calibrate_strength: noise_packings > 1 needs a replicate packing maker");
   auto best_of = [&] {
     const auto& e = history.evaluations();
-    std::size_t b = 0;
-    for (std::size_t i = 1; i < e.size(); ++i)
-      if (e[i].objective < e[b].objective) b = i;
-    return e[b];
+    std::size_t b = e.size();
+    for (std::size_t i = 0; i < e.size(); ++i)
+      if (e[i].packing == 0 && (b == e.size() || e[i].objective < e[b].objective)) b = i;
+    return b < e.size() ? e[b] : Evaluation{};
   };
-  auto outcome = [&] {
-    StrengthCalibrationOutcome r;
+  StrengthCalibrationOutcome r;
+  auto finish = [&] {
     r.best = best_of();
     r.evaluations = static_cast<int>(history.evaluations().size());
-    r.converged = r.best.objective <= s.tolerance;
+    r.converged = !history.evaluations().empty() && r.best.objective <= s.tolerance;
     return r;
   };
   if (s.optimizer != "gp") {
     run_nlopt(s, packing, history, jobs, progress, best_of, ranks);
-    return outcome();
+    return finish();
   }
-  const GpOptimizer optimiser(s.lower, s.upper, s.seed);
-  const std::vector<Point> design = optimiser.space_filling(s.start_design);
-  int start = 0;
-  while (start < s.budget) {
-    // The batch beginning at evaluation `start`: from the design, or proposed from what came before.
-    std::vector<Point> batch;
-    if (start < s.start_design) {
-      batch.assign(design.begin() + start, design.end());
-    } else {
-      if (best_of().objective <= s.tolerance) break;
-      std::vector<Point> x;
-      std::vector<double> f;
-      for (int i = 0; i < start; ++i) {
-        x.push_back(history.evaluations()[i].x);
-        f.push_back(history.evaluations()[i].objective);
-      }
-      batch = optimiser.propose(x, f, std::min(s.batch, s.budget - start));
+  int next = 0;  // the index of the next evaluation
+  std::vector<dem::Particles> replicas;  // replicas[k - 1]: replicate packing k, made when first run on
+  auto eval = [&](const Point& x, int packing_index = 0) {
+    const bool ran = next < static_cast<int>(history.evaluations().size());
+    while (packing_index > 0 && !ran && static_cast<int>(replicas.size()) < packing_index)
+      replicas.push_back(replicate(static_cast<int>(replicas.size()) + 1));
+    const dem::Particles& on = packing_index == 0 || ran ? packing : replicas[packing_index - 1];
+    return evaluate(s, on, history, jobs, next++, x, progress, best_of, ranks, packing_index);
+  };
+  auto done = [&] { return next >= s.budget || (next > 0 && best_of().objective <= s.tolerance); };
+  auto clip = [&](Point x) {
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const double margin = 1e-3 * (s.upper[k] - s.lower[k]);
+      x[k] = std::clamp(x[k], s.lower[k] + margin, s.upper[k] - margin);
     }
-    for (std::size_t b = 0; b < batch.size(); ++b)
-      evaluate(s, packing, history, jobs, start + static_cast<int>(b), batch[b], progress, best_of, ranks);
-    start += static_cast<int>(batch.size());
+    return x;
+  };
+
+  if (s.start == "controls") {
+    Point x0 = clip({s.base.contact.cohesion, s.base.contact.friction_angle, s.base.contact.tensile_strength});
+    if (std::isfinite(s.target_tensile)) {
+      r.tensile_at_base = tensile_strength(with_strength(s.base, x0), packing, s.tensile_test);
+      x0[2] *= s.target_tensile / r.tensile_at_base;
+      x0 = clip(x0);
+    }
+    r.T_start = x0[2];
+    // The two measures c and phi mainly control, as residuals of logarithms against the target's.
+    const auto [q_target, s_target] = envelope_line(s.pressures, s.measured_sigma_1);
+    auto residual = [&](int index) {
+      std::vector<double> sim;
+      for (const EnvelopePoint& e : history.evaluations()[index].points) sim.push_back(e.peak_sigma_1);
+      const auto [q, slope] = envelope_line(s.pressures, sim);
+      return Eigen::Vector2d(std::log(std::max(q, 1e3) / q_target), std::log(std::max(slope, 1e-3) / s_target));
+    };
+    auto coords = [](const Point& x) { return Eigen::Vector2d(std::log(x[0]), x[1]); };
+    const double dphi = 10.0 * M_PI / 180.0;
+    Point x1 = x0, x2 = x0;
+    // c downwards: a large c is often inactive (no bond reaches its shear limit, Eq. 5).
+    x1[0] = x0[0] / 1.5 > s.lower[0] ? x0[0] / 1.5 : x0[0] * 1.5;
+    x2[1] = x0[1] + dphi < s.upper[1] ? x0[1] + dphi : x0[1] - dphi;
+    x1 = clip(x1);
+    x2 = clip(x2);
+    std::vector<int> ids;
+    for (const Point& x : {x0, x1, x2}) {
+      if (done()) break;
+      ids.push_back(next);
+      eval(x);
+    }
+    if (ids.size() == 3 && !done()) {
+      Eigen::Matrix2d J;
+      J.col(0) = (residual(ids[1]) - residual(ids[0])) / (coords(x1) - coords(x0))(0);
+      J.col(1) = (residual(ids[2]) - residual(ids[0])) / (coords(x2) - coords(x0))(1);
+      int at = ids[0];
+      for (int step = 0; step < s.newton_steps && !done(); ++step) {
+        // From the best of the start so far; a step limited to a factor 3 in c and 20 deg in phi.
+        for (const int i : ids)
+          if (history.evaluations()[i].objective < history.evaluations()[at].objective) at = i;
+        const Point xa = history.evaluations()[at].x;  // a copy: eval() appends to the history
+        const Eigen::Vector2d res = residual(at);
+        Eigen::Vector2d du = -J.fullPivLu().solve(res);
+        // A parameter that changed nothing (its column ~ 0: c above any bond's shear demand)
+        // cannot be solved for: c then scales the intercept as it would once shear governs.
+        if (J.col(0).norm() < 1e-3) du = Eigen::Vector2d(-res(0), std::abs(J(1, 1)) > 1e-3 ? -res(1) / J(1, 1) : 0.0);
+        if (!du.allFinite()) break;
+        du(0) = std::clamp(du(0), -std::log(3.0), std::log(3.0));
+        du(1) = std::clamp(du(1), -2.0 * dphi, 2.0 * dphi);
+        const Point xn = clip({xa[0] * std::exp(du(0)), xa[1] + du(1), xa[2]});
+        ids.push_back(next);
+        eval(xn);
+        const Eigen::Vector2d taken = coords(xn) - coords(xa);
+        if (taken.squaredNorm() > 0.0)  // Broyden's update along the step actually taken
+          J += ((residual(ids.back()) - residual(at)) - J * taken) * taken.transpose() / taken.squaredNorm();
+      }
+    }
+    r.controls_evaluations = static_cast<int>(ids.size());
   }
-  return outcome();
+
+  const GpOptimizer design_maker(s.lower, s.upper, s.seed);
+  for (const Point& x : design_maker.space_filling(std::max(0, s.start_design - next))) {
+    if (done()) break;
+    eval(x);
+  }
+  GpOptimizer optimiser(s.lower, s.upper, s.seed);
+  if (s.noise_packings > 1 && !done()) {
+    const Evaluation at = best_of();
+    r.noise_objectives = {at.objective};
+    for (int k = 1; k < s.noise_packings && next < s.budget; ++k) r.noise_objectives.push_back(eval(at.x, k));
+    double m = 0.0, ml = 0.0;
+    const double n = static_cast<double>(r.noise_objectives.size());
+    for (const double f : r.noise_objectives) {
+      m += f / n;
+      ml += std::log(f + gp_log_offset) / n;
+    }
+    double v = 0.0, vl = 0.0;
+    for (const double f : r.noise_objectives) {
+      v += (f - m) * (f - m) / (n - 1.0);
+      vl += std::pow(std::log(f + gp_log_offset) - ml, 2) / (n - 1.0);
+    }
+    r.noise_sd = std::sqrt(v);
+    r.noise_sd_ln = std::sqrt(vl);
+    optimiser.set_measured_noise(r.noise_sd_ln);
+  }
+  while (!done()) {
+    std::vector<Point> x;
+    std::vector<double> f;
+    for (int i = 0; i < next; ++i) {
+      x.push_back(history.evaluations()[i].x);
+      f.push_back(history.evaluations()[i].objective);
+    }
+    for (const Point& p : optimiser.propose(x, f, std::min(s.batch, s.budget - next))) eval(p);
+  }
+  return finish();
 }
 
 }  // namespace calibration

@@ -57,6 +57,9 @@ units: {axial_strain: fraction (compression positive), axial_stress_MPa: MPa, co
 # sigma_1 the peaks would lie 7-12% and 19% below it. Calibration reads stress_measure.
 stress_measure: deviator
 digitization_error: 1-3% of full scale on both axes
+# Not measured on these specimens: the paper's Table 1 values for the same rock (laboratory row),
+# the elastic stage's target (the curves carry no lateral strain) and the Brazilian strength.
+laboratory: {E_GPa: 69, nu: 0.26, brazilian_MPa: 9.3}
 treatment: >-
   p = 0 (the unlabelled 'Line #1', peak 183.5 MPa, below the usual LdB UCS of 200-225 MPa) is taken
   as the unconfined test and kept: it is the only unconfined curve. p = 40 and p = 60 are excluded

@@ -73,26 +73,23 @@ RationalFit fit_rational(const std::vector<double>& alpha, const std::vector<dou
 LiaoInversion invert_liao(const RationalForm& E_over_Ec, const RationalForm& nu, double E, double nu_target,
                           double alpha_min, double alpha_max) {
   LiaoInversion inv;
-  const double den = nu_target * nu.p2 - nu.p1;
   std::ostringstream why;
+  const double den = nu_target * nu.p2 - nu.p1;
+  const double alpha = den == 0.0 ? NAN : (nu.p0 - nu_target) / den;
   if (den == 0.0) {
-    inv.reason = "the fitted nu(K_s/K_n) never reaches the target";
-    return inv;
-  }
-  inv.ks_kn = (nu.p0 - nu_target) / den;
-  if (!(inv.ks_kn >= alpha_min && inv.ks_kn <= alpha_max)) {
-    why << "nu = " << nu_target << " needs K_s/K_n = " << inv.ks_kn << ", outside the swept [" << alpha_min << ", "
+    why << "the fitted nu(K_s/K_n) never reaches the target";
+  } else if (!(alpha >= alpha_min && alpha <= alpha_max)) {
+    why << "nu = " << nu_target << " needs K_s/K_n = " << alpha << ", outside the swept [" << alpha_min << ", "
         << alpha_max << "] (the fitted nu spans " << nu(alpha_max) << " to " << nu(alpha_min) << ")";
-    inv.reason = why.str();
-    return inv;
+  } else if (!(E_over_Ec(alpha) > 0.0)) {
+    why << "the fitted E/E_c is not positive at the inverted K_s/K_n";
   }
-  const double ratio = E_over_Ec(inv.ks_kn);
-  if (!(ratio > 0.0)) {
-    inv.reason = "the fitted E/E_c is not positive at the inverted K_s/K_n";
-    return inv;
-  }
-  inv.E_c = E / ratio;
-  inv.feasible = true;
+  inv.reason = why.str();
+  inv.feasible = inv.reason.empty();
+  // Out of reach: alpha held at the end of the range whose nu is nearest the target.
+  inv.ks_kn = inv.feasible ? alpha
+                           : (std::abs(nu(alpha_min) - nu_target) < std::abs(nu(alpha_max) - nu_target) ? alpha_min : alpha_max);
+  inv.E_c = E / E_over_Ec(inv.ks_kn);
   return inv;
 }
 

@@ -4,6 +4,7 @@
 
 #include "dem/parameters.hpp"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -18,8 +19,18 @@ struct MeasuredTest {
   double peak_sigma_1 = 0.0;        // Pa, the largest of sigma_1
 };
 
+// Single values the laboratory reports beside the curves (the dataset's `laboratory:` map); NaN where
+// not given. E and nu are the elastic stage's target; a tensile strength starts the strength stage.
+struct LaboratoryValues {
+  double E = NAN;               // Pa (E_GPa)
+  double nu = NAN;              // (nu)
+  double direct_tension = NAN;  // Pa (direct_tension_MPa)
+  double brazilian = NAN;       // Pa (brazilian_MPa): 2 P / (pi D t) at failure
+};
+
 struct Dataset {
   std::string name, rock;
+  LaboratoryValues laboratory;
   std::string stress_measure;  // "deviator" or "sigma_1": what the files' ordinate is
   std::vector<MeasuredTest> tests;
   // The tests of the envelope, by increasing confinement.
@@ -34,6 +45,7 @@ Dataset read_dataset(const std::string& path);
 // parameters (recorded in dataset.yaml) for checking that a calibration recovers them.
 struct EnvelopePoint;
 void write_dataset(const std::string& dir, const std::string& name, const dem::Parameters& p,
-                   const std::vector<EnvelopePoint>& points, const std::string& packing);
+                   const std::vector<EnvelopePoint>& points, const std::string& packing,
+                   const LaboratoryValues& laboratory = {});
 
 }  // namespace calibration

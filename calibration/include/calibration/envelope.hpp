@@ -3,6 +3,7 @@
 
 #include "dem/parameters.hpp"
 #include "dem/particles.hpp"
+#include "calibration/job_pool.hpp"
 
 #include <functional>
 #include <string>
@@ -27,15 +28,6 @@ struct EnvelopePoint {
   std::vector<std::pair<double, double>> curve;
 };
 
-// Which of an evaluation's jobs this process runs, and how the processes share their results:
-// with MPI (apps/calibrate) rank r of K runs jobs r, r + K, ... and `exchange` hands every rank
-// every result; alone, rank 0 of 1 runs all and there is nothing to exchange.
-struct JobRanks {
-  int rank = 0, size = 1;
-  // Fills the other ranks' entries; `error` is this rank's failure ("" if none), and every rank
-  // throws if any rank failed, so none is left waiting for the others.
-  std::function<void(std::vector<EnvelopePoint>&, const std::string& error)> exchange;
-};
 
 // A computed failure envelope: one laboratory test (uniaxial at p = 0, triaxial above) per
 // confinement on `packing` with parameters `p`. A pure function of (p, packing, pressures): each

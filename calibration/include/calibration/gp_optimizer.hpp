@@ -17,9 +17,16 @@ namespace calibration {
 
 using Point = std::vector<double>;
 
+// The surrogate models ln(f + gp_log_offset) of the objective f.
+constexpr double gp_log_offset = 1e-3;
+
 class GpOptimizer {
 public:
   GpOptimizer(Point lower, Point upper, std::uint64_t seed);
+
+  // The objective's measured scatter (over packings at one point), as the standard deviation of
+  // ln(f + 1e-3): the surrogate's noise is not fitted below it, so it does not chase packing noise.
+  void set_measured_noise(double sd_of_ln_objective) { noise_sd_ln_ = sd_of_ln_objective; }
 
   // A maximin Latin hypercube of n points in the box (the best of 64 random ones).
   std::vector<Point> space_filling(int n) const;
@@ -37,6 +44,7 @@ public:
 private:
   Point lower_, upper_;
   std::uint64_t seed_;
+  double noise_sd_ln_ = 0.0;
 };
 
 }  // namespace calibration

@@ -20,6 +20,7 @@ struct Evaluation {
   double objective = 0.0;            // Eq. 9
   std::vector<EnvelopePoint> points; // each test's result
   double wall_s = 0.0;
+  int packing = 0;                   // 0: the calibration's packing; k > 0: replicate k (seed + k), for the scatter
 };
 
 class History {

@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -32,6 +33,16 @@ struct StrengthCalibrationSettings {
   int batch = 2;                        // points proposed at once
   double tolerance = 0.05;              // Eq. 9 value that ends the search
   std::string optimizer = "gp";         // gp | direct-l | crs2
+  // How the GP's search starts: "controls" (each parameter from what it mainly controls, below) or
+  // "lhs" (the space-filling design alone).
+  std::string start = "controls";
+  // The target's tensile strength (Pa; NaN: none) and the test that measures it (tension or
+  // brazilian): with the controls start T is scaled by it.
+  double target_tensile = NAN;
+  dem::TestKind tensile_test = dem::TestKind::tension;
+  int newton_steps = 2;                 // of the controls start, after its three envelopes
+  // Packings the objective's scatter is measured over at the start's best point (1: not measured).
+  int noise_packings = 1;
   std::uint64_t seed = 1;
   dem::Parameters base;                 // every other parameter
   std::string packing_fingerprint;      // of the packing the envelopes are computed on
@@ -41,9 +52,17 @@ struct StrengthCalibrationSettings {
 };
 
 struct StrengthCalibrationOutcome {
-  Evaluation best;
+  Evaluation best;         // on the calibration's packing
   int evaluations = 0;
   bool converged = false;  // best objective <= tolerance
+  // The controls start: the tensile test at the base point (Pa; NaN: not run), the T it gave, and
+  // the envelopes it used (the three finite-difference ones and the Newton steps).
+  double tensile_at_base = NAN, T_start = NAN;
+  int controls_evaluations = 0;
+  // The objective's scatter over noise_packings packings at the start's best point: the standard
+  // deviation of Eq. 9 and of ln(Eq. 9 + 1e-3) (what the GP's noise floor is).
+  std::vector<double> noise_objectives;
+  double noise_sd = NAN, noise_sd_ln = NAN;
 };
 
 // Refuses a budget the optimiser cannot work with (the GP needs its start design), before anything
@@ -53,12 +72,31 @@ void check_budget(int budget, int start_design, const std::string& optimizer);
 // The parameters of evaluation point x (c, phi, T) on top of the base set.
 dem::Parameters with_strength(const dem::Parameters& base, const Point& x);
 
+// The controls start (Section 4.2's parameters each govern mainly one measure): T from the tensile
+// test, T_base * target / computed (a bond-tension failure scales with T); then c and phi by Newton
+// steps on the envelope's least-squares line sigma_1 = q + s p, matching ln q (which c mainly sets)
+// and ln s (which phi mainly sets) to the target's, the Jacobian in (ln c, phi) from two
+// finite-difference envelopes (c / 1.5, phi + 10 deg) and updated by Broyden's rule (a c that changes
+// nothing, being above every bond's shear demand, scales the intercept instead). Its envelopes
+// count towards the start design; the rest of the design is space-filling.
+// The measured scatter: the start's best point on noise_packings - 1 more packings (seeds + k),
+// kept in the history with their packing index; the GP's noise is floored at it. The best point
+// is chosen on the calibration's packing only.
+
 // Runs (or resumes, from `history`) the calibration; `jobs` tests at once. `progress` is told each
-// evaluation as it finishes, with the best so far.
+// evaluation as it finishes, with the best so far. `replicate(k)` makes replicate packing k (for
+// the scatter; needed when noise_packings > 1).
 StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings& s, const dem::Particles& packing,
                                               History& history, int jobs,
                                               const std::function<void(const Evaluation&, const Evaluation&)>& progress = {},
-                                              const JobRanks& ranks = {});
+                                              const JobRanks& ranks = {},
+                                              const std::function<dem::Particles(int)>& replicate = {});
+
+// The least-squares line sigma_1 = q + s p through envelope points (p, sigma_1): {q, s}.
+std::pair<double, double> envelope_line(const std::vector<double>& pressures, const std::vector<double>& sigma_1);
+
+// The peak tensile strength (Pa) of a tension or Brazilian test with parameters p on the packing.
+double tensile_strength(const dem::Parameters& p, const dem::Particles& packing, dem::TestKind kind);
 
 // FNV-1a of a packing's positions and radii: which packing a history belongs to.
 std::string packing_fingerprint(const dem::Particles& s);

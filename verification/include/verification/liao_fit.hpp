@@ -42,7 +42,9 @@ struct LiaoInversion {
 };
 
 // Micro parameters for the target macro E (Pa) and nu, within alpha in [alpha_min, alpha_max]
-// (the swept range: the fit says nothing outside it).
+// (the swept range: the fit says nothing outside it). A nu out of reach is not inverted
+// (feasible false, the reason says by how much): alpha is then held at the end of the range whose
+// nu is nearest the target, and E_c still gives E there.
 LiaoInversion invert_liao(const RationalForm& E_over_Ec, const RationalForm& nu, double E, double nu_target,
                           double alpha_min, double alpha_max);
 
