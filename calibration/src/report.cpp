@@ -69,6 +69,26 @@ void write_calibration_report(const std::filesystem::path& dir, const StrengthCa
      << " deg, T " << shown(2, best.x[2]) << " MPa, Eq. 9 = " << best.objective << "** ("
      << (r.converged ? "within" : "not within") << " the tolerance) after " << r.evaluations
      << " envelopes (the paper: 95 with SNOBFIT); " << wall_s << " s of wall time here with " << jobs << " jobs.\n\n";
+  if (s.optimizer == "gp") {
+    md << "Start: " << s.start;
+    if (s.start == "controls") {
+      md << " (" << r.controls_evaluations << " envelopes";
+      if (std::isfinite(r.tensile_at_base))
+        md << "; T " << r.T_start * 1e-6 << " MPa from the "
+           << (s.tensile_test == dem::TestKind::brazilian ? "Brazilian" : "direct tension") << " test: "
+           << r.tensile_at_base * 1e-6 << " MPa at the input's T " << s.base.contact.tensile_strength * 1e-6
+           << " MPa against the target's " << s.target_tensile * 1e-6 << " MPa";
+      md << ")";
+    }
+    md << ".";
+    if (!r.noise_objectives.empty()) {
+      md << " Packing scatter at the start's best point over " << r.noise_objectives.size()
+         << " packings: Eq. 9 =";
+      for (const double f : r.noise_objectives) md << " " << f;
+      md << " (standard deviation " << r.noise_sd << "; the GP's noise is floored at it).";
+    }
+    md << "\n\n";
+  }
   const std::vector<std::string> bounds = parameters_on_bounds(s, best.x);
   if (!bounds.empty()) {
     md << "The best point lies on the box:";
