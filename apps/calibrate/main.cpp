@@ -46,6 +46,9 @@ std::vector<double> pair_of(const std::vector<double>& v, const std::string& wha
   return v;
 }
 
+// A value not measured (NaN) is null in the JSON files.
+nlohmann::json or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
 std::string describe(const calibration::Point& x) {
   std::ostringstream os;
   os << std::setprecision(4) << "c " << x[0] * 1e-6 << " MPa, phi " << x[1] * 180.0 / M_PI << " deg, T " << x[2] * 1e-6
@@ -342,13 +345,12 @@ int run(int argc, char** argv, const MpiSession& mpi) {
                           {"on_bounds", calibration::parameters_on_bounds(s, r.best.x)},
                           {"start", {{"kind", start},
                                      {"tensile_test", s.tensile_test == dem::TestKind::brazilian ? "brazilian" : "tension"},
-                                     {"target_tensile_MPa", std::isfinite(s.target_tensile) ? nlohmann::json(s.target_tensile * 1e-6) : nlohmann::json()},
-                                     {"tensile_at_base_MPa", std::isfinite(r.tensile_at_base) ? nlohmann::json(r.tensile_at_base * 1e-6) : nlohmann::json()},
-                                     {"T_start_MPa", std::isfinite(r.T_start) ? nlohmann::json(r.T_start * 1e-6) : nlohmann::json()},
+                                     {"target_tensile_MPa", or_null(s.target_tensile * 1e-6)},
+                                     {"tensile_at_base_MPa", or_null(r.tensile_at_base * 1e-6)},
+                                     {"T_start_MPa", or_null(r.T_start * 1e-6)},
                                      {"controls_evaluations", r.controls_evaluations}}},
                           {"noise", {{"packings", noise_packings}, {"objectives", r.noise_objectives},
-                                     {"sd", std::isfinite(r.noise_sd) ? nlohmann::json(r.noise_sd) : nlohmann::json()},
-                                     {"sd_ln", std::isfinite(r.noise_sd_ln) ? nlohmann::json(r.noise_sd_ln) : nlohmann::json()}}},
+                                     {"sd", or_null(r.noise_sd)}, {"sd_ln", or_null(r.noise_sd_ln)}}},
                           {"tolerance", tolerance},
                           {"settings", s.as_json()}});
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

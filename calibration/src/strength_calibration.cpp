@@ -30,7 +30,7 @@ nlohmann::json StrengthCalibrationSettings::as_json() const {
           {"tolerance", tolerance},
           {"optimizer", optimizer},
           {"start", start},
-          {"target_tensile_Pa", std::isfinite(target_tensile) ? nlohmann::json(target_tensile) : nlohmann::json()},
+          {"target_tensile_Pa", std::isfinite(target_tensile) ? nlohmann::json(target_tensile) : nlohmann::json()},  // null: none
           {"tensile_test", tensile_test == dem::TestKind::brazilian ? "brazilian" : "tension"},
           {"newton_steps", newton_steps},
           {"noise_packings", noise_packings},
@@ -286,12 +286,11 @@ StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings&
     r.controls_evaluations = static_cast<int>(ids.size());
   }
 
-  const GpOptimizer design_maker(s.lower, s.upper, s.seed);
-  for (const Point& x : design_maker.space_filling(std::max(0, s.start_design - next))) {
+  GpOptimizer optimiser(s.lower, s.upper, s.seed);
+  for (const Point& x : optimiser.space_filling(std::max(0, s.start_design - next))) {
     if (done()) break;
     eval(x);
   }
-  GpOptimizer optimiser(s.lower, s.upper, s.seed);
   if (s.noise_packings > 1 && !done()) {
     const Evaluation at = best_of();
     r.noise_objectives = {at.objective};
