@@ -167,3 +167,38 @@ TEST(CalibrationRun, ControlsStartMovesEachParameterByWhatItControls) {
             << ", best " << r.best.objective << " at c " << r.best.x[0] * 1e-6 << " MPa, phi "
             << r.best.x[1] * 180.0 / M_PI << " deg\n";
 }
+
+// The packing scatter: after a 2-point start design, the best point on 2 more packings (seeds + 1,
+// + 2), kept in the history with their packing index; the reported scatter is the sample standard
+// deviation of the three values of Eq. 9, and the best point is chosen on packing 0 alone.
+TEST(CalibrationRun, PackingScatterIsMeasuredAtTheBestPoint) {
+  StrengthCalibrationSettings s = small_calibration();
+  s.start = "lhs";
+  s.noise_packings = 3;
+  s.budget = 4;
+  const fs::path dir = fs::temp_directory_path() / "rockdem_calibration_noise";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  History h(dir / "history.jsonl", s.as_json(), false);
+  auto replicate = [&](int k) {
+    dem::Parameters q = s.base;
+    q.specimen.seed += static_cast<std::uint64_t>(k);
+    return dem::random_packing(q);
+  };
+  const StrengthCalibrationOutcome r = calibrate_strength(s, test_support::small_packing(), h, 2, {}, {}, replicate);
+  ASSERT_EQ(h.evaluations().size(), 4u);
+  const auto& e = h.evaluations();
+  const int best = e[0].objective <= e[1].objective ? 0 : 1;
+  EXPECT_EQ(r.best.index, best);
+  for (int k = 1; k <= 2; ++k) {
+    EXPECT_EQ(e[1 + k].packing, k);
+    EXPECT_EQ(e[1 + k].x, e[best].x);
+  }
+  ASSERT_EQ(r.noise_objectives.size(), 3u);
+  const double f[3] = {e[best].objective, e[2].objective, e[3].objective};
+  const double mean = (f[0] + f[1] + f[2]) / 3.0;
+  double sum = 0.0;
+  for (const double v : f) sum += (v - mean) * (v - mean);
+  EXPECT_NEAR(r.noise_sd, std::sqrt(sum / 2.0), 1e-15);
+  EXPECT_GT(r.noise_sd, 0.0);  // other packings, other envelopes
+}

@@ -146,6 +146,16 @@ void run_nlopt(const StrengthCalibrationSettings& s, const dem::Particles& packi
   if (c.error) std::rethrow_exception(c.error);
 }
 
+// With the n - 1 divisor; NaN for fewer than two values (the budget can end the scatter early).
+double sample_standard_deviation(const std::vector<double>& v) {
+  const double n = static_cast<double>(v.size());
+  if (v.size() < 2) return NAN;
+  double mean = 0.0, sum = 0.0;
+  for (const double x : v) mean += x / n;
+  for (const double x : v) sum += (x - mean) * (x - mean);
+  return std::sqrt(sum / (n - 1.0));
+}
+
 }  // namespace
 
 void check_budget(int budget, int start_design, const std::string& optimizer) {
@@ -295,20 +305,11 @@ StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings&
     const Evaluation at = best_of();
     r.noise_objectives = {at.objective};
     for (int k = 1; k < s.noise_packings && next < s.budget; ++k) r.noise_objectives.push_back(eval(at.x, k));
-    double m = 0.0, ml = 0.0;
-    const double n = static_cast<double>(r.noise_objectives.size());
-    for (const double f : r.noise_objectives) {
-      m += f / n;
-      ml += std::log(f + gp_log_offset) / n;
-    }
-    double v = 0.0, vl = 0.0;
-    for (const double f : r.noise_objectives) {
-      v += (f - m) * (f - m) / (n - 1.0);
-      vl += std::pow(std::log(f + gp_log_offset) - ml, 2) / (n - 1.0);
-    }
-    r.noise_sd = std::sqrt(v);
-    r.noise_sd_ln = std::sqrt(vl);
-    optimiser.set_measured_noise(r.noise_sd_ln);
+    std::vector<double> logs;
+    for (const double f : r.noise_objectives) logs.push_back(std::log(f + gp_log_offset));
+    r.noise_sd = sample_standard_deviation(r.noise_objectives);
+    r.noise_sd_ln = sample_standard_deviation(logs);
+    if (std::isfinite(r.noise_sd_ln)) optimiser.set_measured_noise(r.noise_sd_ln);
   }
   while (!done()) {
     std::vector<Point> x;
