@@ -2,7 +2,8 @@ include(GoogleTest)
 
 add_executable(unit_tests test_contact_law.cpp test_energy.cpp test_fcc_lattice.cpp test_input.cpp
                           test_packing.cpp test_measurement.cpp test_micromechanics.cpp test_strain_measures.cpp
-                          test_continuum_cases.cpp test_intact_bond_kernel.cpp test_calibration.cpp)
+                          test_continuum_cases.cpp test_intact_bond_kernel.cpp test_calibration.cpp
+                          test_measured_loop.cpp)
 target_link_libraries(unit_tests PRIVATE dem_io verification calibration GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # CTest runs tests side by side: one OpenMP thread each, and no spinning, so they do not fight for the
@@ -11,7 +12,7 @@ set(test_env "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${test_env}")
 
 add_executable(integration_tests test_uniaxial.cpp test_laboratory.cpp test_checkpoint.cpp test_effects.cpp
-                                 test_calibration_run.cpp)
+                                 test_calibration_run.cpp test_measured_loop_run.cpp)
 target_link_libraries(integration_tests PRIVATE dem_io verification calibration GTest::gtest_main)
 gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration ENVIRONMENT "${test_env}")
 

@@ -189,8 +189,8 @@ int run(int argc, char** argv, const MpiSession& mpi) {
     };
     if (!given("test.max_strain")) overrides.insert(overrides.begin(), "test.max_strain=0.03");
     if (quick) {
-      overrides.insert(overrides.begin(), {"specimen.particles=300", "specimen.diameter_mm=8", "specimen.height_mm=16",
-                                           "specimen.porosity=0.44", "specimen.max_overlap_ratio=0.08"});
+      const std::vector<std::string> q = calibration::quick_specimen_overrides();
+      overrides.insert(overrides.begin(), q.begin(), q.end());
     }
     dem::Parameters base = dem::read_parameters("", overrides);
     const fs::path dir(out);

@@ -5,19 +5,57 @@
 // fails (2 on bad input). --set overrides apply to every case that uses the key; the references
 // follow (e.g. --set contact.ks_kn=0.3 re-runs the suite at another stiffness ratio).
 // Groups: verify::case_groups() (suite.hpp), also listed by --help.
+//   verify --suite measured --data DATASET --out DIR [--quick] [--resume] [--jobs J] [--set key=value]...
+// runs the measured-data loop (calibration/measured_loop.hpp) on a dataset (data/README.md): fit,
+// residual, trace, add; every model run goes to DIR/history.jsonl as it finishes (--resume
+// continues a killed loop), the report to DIR/report.{json,md,html}. Exit 0 whatever the verdict
+// (explained, unexplained or nothing added: each is a result), 2 on bad input.
 #include "report.hpp"
 #include "suite.hpp"
 
+#include "calibration/dataset.hpp"
+#include "calibration/history.hpp"
+#include "calibration/measured_loop.hpp"
+#include "calibration/strength_calibration.hpp"
 #include "coupling/fem_platen.hpp"
+#include "dem/packing.hpp"
 #include "dem/input.hpp"
 
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
+#include <thread>
 #include <set>
 #include <sstream>
+
+namespace {
+
+int run_measured(const std::string& data_dir, const std::string& out, bool quick, bool resume, int jobs,
+                 const std::vector<std::string>& overrides) {
+  namespace fs = std::filesystem;
+  if (data_dir.empty()) throw dem::InputError("--suite measured needs --data DATASET");
+  const calibration::Dataset data = calibration::read_dataset(data_dir);
+  const calibration::LoopSettings s = calibration::loop_settings(
+      quick, overrides, jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  const dem::Particles packing = dem::make_specimen(s.base);
+  fs::create_directories(out);
+  calibration::History history(fs::path(out) / "history.jsonl",
+                               s.as_json(data, calibration::packing_fingerprint(packing)), resume);
+  std::cerr << "measured-data loop: " << data.name << ", " << data.tests.size() << " tests, " << packing.size() << " spheres, "
+            << s.jobs << " jobs" << std::endl;
+  const calibration::LoopOutcome o = calibration::run_measured_loop(
+      data, packing, s, history, [](const std::string& line) { std::cerr << line << std::endl; });
+  calibration::write_loop_report(out, data, o);
+  std::cout << "verdict: " << o.verdict;
+  if (o.verdict == "explained") std::cout << " by " << o.effect << " (" << o.value << ")";
+  std::cout << "; wrote " << out << "/report.{json,md,html}" << std::endl;
+  return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"verify: verification suites of rockdem (Wang & Tonon 2009 bonded-sphere DEM)"};
@@ -31,7 +69,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   bool quick = false;
   int threads = 0;
-  app.add_option("--suite", suite_name, "suite to run")->check(CLI::IsMember({"elastic"}));
+  app.add_option("--suite", suite_name, "suite to run: elastic (the verification cases) or measured (the measured-data loop)")
+      ->check(CLI::IsMember({"elastic", "measured"}));
+  std::string data_dir;
+  bool resume = false;
+  int jobs = 0;
+  app.add_option("--data", data_dir, "measured: the dataset directory (data/<name>) or its dataset.yaml");
+  app.add_flag("--resume", resume, "measured: continue the loop in --out from its history.jsonl");
+  app.add_option("--jobs", jobs, "measured: tests at once (default: the number of cores)")->check(CLI::Range(1, 1024));
   app.add_flag("--quick", quick, "lower fidelity: 2 seeds, a cross instead of the full Liao grid, no size study (CI)");
   app.add_option("--set", overrides, "override an input key: section.key=value (repeatable)");
   app.add_option("--only", only, "comma-separated groups to run (" + group_names + ")");
@@ -39,6 +84,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "threads (default: all cores)")->check(CLI::Range(1, 1024));
   CLI11_PARSE(app, argc, argv);
   try {
+    if (suite_name == "measured") return run_measured(data_dir, out, quick, resume, jobs, overrides);
+    if (!data_dir.empty() || resume) throw dem::InputError("--data and --resume belong to --suite measured");
     verify::Context ctx;
     ctx.p = dem::read_parameters("", overrides);
     ctx.quick = quick;

@@ -34,12 +34,18 @@ EnvelopePoint run_point(dem::Parameters p, const dem::Particles& packing, double
   e.peak_sigma_1 = r.axial.macro.peak_stress;
   e.E = r.axial.macro.platen.E_average;
   e.nu = r.axial.macro.platen.nu_average;
+  e.E_gauge = r.axial.macro.gauge.E_average;
+  e.nu_gauge = r.axial.macro.gauge.nu_average;
   e.strain_at_peak = r.axial.macro.strain_at_peak;
   e.steps = r.steps;
   e.wall_s = r.wall_s;
   e.stop_reason = r.stop_reason;
   for (const dem::HistoryRow& row : r.history)
-    if (row.stage == 1) e.curve.emplace_back(row.axial_strain, 0.5 * (row.stress_top + row.stress_bottom));
+    if (row.stage == 1) {
+      e.curve.emplace_back(row.axial_strain, 0.5 * (row.stress_top + row.stress_bottom));
+      e.gauge_axial_strain.push_back(row.gauge_axial_strain);
+      e.lateral_strain.push_back(row.lateral_strain);
+    }
   return e;
 }
 }  // namespace

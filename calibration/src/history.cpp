@@ -51,7 +51,7 @@ History::History(const std::filesystem::path& file, const json& settings, bool r
   if (!writer && !resume) return;  // the writer checked and started the file
   const bool exists = std::filesystem::exists(file);
   if (exists && !resume)
-    throw dem::InputError("calibrate: '" + file.string() + "' exists; continue it with --resume or give another --out");
+    throw dem::InputError("'" + file.string() + "' exists; continue it with --resume or give another --out");
   if (exists) {
     std::ifstream in(file);
     std::string line;
@@ -65,7 +65,7 @@ History::History(const std::filesystem::path& file, const json& settings, bool r
       } catch (const json::exception&) {
         // A kill while appending can leave a torn last line: it is an evaluation that did not finish.
         if (in.peek() == EOF) break;
-        throw dem::InputError("calibrate: '" + file.string() + "' line " + std::to_string(number) + " is not JSON");
+        throw dem::InputError("'" + file.string() + "' line " + std::to_string(number) + " is not JSON");
       }
       if (number == 1) {
         auto but_budget = [](json x) {
@@ -73,9 +73,9 @@ History::History(const std::filesystem::path& file, const json& settings, bool r
           return x;
         };
         if (!j.contains("settings") || but_budget(j["settings"]) != but_budget(settings))
-          throw dem::InputError("calibrate: '" + file.string() +
+          throw dem::InputError("'" + file.string() +
                                 "' was written with other settings (target, stage, bounds, packing, ...); "
-                                "--resume needs the same command (only --budget may change)");
+                                "--resume needs the same command (only calibrate's --budget may change)");
         continue;
       }
       if (j.contains("record"))
@@ -92,7 +92,7 @@ History::History(const std::filesystem::path& file, const json& settings, bool r
     for (const Evaluation& e : evaluations_) out << to_json(e).dump() << "\n";
   } else if (writer) {
     std::ofstream out(file);
-    if (!out) throw dem::InputError("calibrate: cannot write '" + file.string() + "'");
+    if (!out) throw dem::InputError("cannot write '" + file.string() + "'");
     out << json{{"settings", settings}}.dump() << "\n";
   }
 }

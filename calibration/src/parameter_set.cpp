@@ -25,4 +25,9 @@ void write_parameter_set(const std::filesystem::path& file, const dem::Parameter
   if (!out) throw std::runtime_error("calibrate: could not write " + file.string());
 }
 
+std::vector<std::string> quick_specimen_overrides() {
+  return {"specimen.particles=300", "specimen.diameter_mm=8", "specimen.height_mm=16", "specimen.porosity=0.44",
+          "specimen.max_overlap_ratio=0.08"};
+}
+
 }  // namespace calibration

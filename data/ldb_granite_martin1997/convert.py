@@ -38,6 +38,12 @@ for p in sorted(blocks):
     peak = max(s for _, s in blocks[p])
     tests.append((p, name, peak, len(blocks[p])))
 
+# The stated digitization error (1-3% of full scale on both axes), its middle, as one standard
+# deviation of every point: full scale is the largest value over all the curves (one figure).
+full_stress = max(s for b in blocks.values() for _, s in b)
+full_strain = max(e for b in blocks.values() for e, _ in b)
+uncertainty = "uncertainty: {stress_MPa: %.3g, strain: %.3g}\n" % (0.02 * full_stress, 0.02 * full_strain)
+
 with open(os.path.join(here, "dataset.yaml"), "w") as f:
     f.write("""# Lac du Bonnet granite: measured triaxial stress-strain curves (Martin 1997), digitized by a third
 # party. Made by convert.py from ../shared/data/ldb_granite_martin1997 (see its README for the source
@@ -56,8 +62,12 @@ units: {axial_strain: fraction (compression positive), axial_stress_MPa: MPa, co
 # phi 59 deg, c 30 MPa: sigma_1 = 216.4 + 13.0 p) at p = 4-20 MPa and 14% at 30 MPa; read as
 # sigma_1 the peaks would lie 7-12% and 19% below it. Calibration reads stress_measure.
 stress_measure: deviator
+# How the axial strain was measured is not stated by the digitized source (Martin 1997 used strain
+# gauges and LVDTs; which one the figure plots is unconfirmed).
+strain_measure: unknown
 digitization_error: 1-3% of full scale on both axes
-# Not measured on these specimens: the paper's Table 1 values for the same rock (laboratory row),
+# One standard deviation of a point: 2% (the middle of 1-3%) of the figure's full scale.
+""" + uncertainty + """# Not measured on these specimens: the paper's Table 1 values for the same rock (laboratory row),
 # the elastic stage's target (the curves carry no lateral strain) and the Brazilian strength.
 laboratory: {E_GPa: 69, nu: 0.26, brazilian_MPa: 9.3}
 treatment: >-

@@ -15,7 +15,12 @@ units: {axial_strain: fraction (compression positive), axial_stress_MPa: MPa, co
 # phi 59 deg, c 30 MPa: sigma_1 = 216.4 + 13.0 p) at p = 4-20 MPa and 14% at 30 MPa; read as
 # sigma_1 the peaks would lie 7-12% and 19% below it. Calibration reads stress_measure.
 stress_measure: deviator
+# How the axial strain was measured is not stated by the digitized source (Martin 1997 used strain
+# gauges and LVDTs; which one the figure plots is unconfirmed).
+strain_measure: unknown
 digitization_error: 1-3% of full scale on both axes
+# One standard deviation of a point: 2% (the middle of 1-3%) of the figure's full scale.
+uncertainty: {stress_MPa: 12.4, strain: 0.000217}
 # Not measured on these specimens: the paper's Table 1 values for the same rock (laboratory row),
 # the elastic stage's target (the curves carry no lateral strain) and the Brazilian strength.
 laboratory: {E_GPa: 69, nu: 0.26, brazilian_MPa: 9.3}

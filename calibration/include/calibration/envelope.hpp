@@ -24,8 +24,12 @@ struct EnvelopePoint {
   std::int64_t steps = 0;
   double wall_s = 0.0;
   std::string stop_reason;
-  // The loading curve (axial strain, sigma_1 in Pa) of the axial stage; not kept in the history.
+  double E_gauge = 0.0, nu_gauge = 0.0;  // E and nu from the internal gauges (the same window)
+  // The loading curve (platen axial strain, sigma_1 in Pa) of the axial stage, and at the same rows
+  // the internal gauge's axial strain and the boundary spheres' lateral strain (expansion
+  // positive); not kept in the history.
   std::vector<std::pair<double, double>> curve;
+  std::vector<double> gauge_axial_strain, lateral_strain;
 };
 
 

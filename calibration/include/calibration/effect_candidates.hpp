@@ -1,0 +1,31 @@
+// The candidates of the measured-data loop's trace and add steps (issue 13): each effect of the
+// catalogue (dem/effects.hpp) as one strength parameter the loop can fit, its range, and the
+// probe value at which its signature is computed. The ranges are physical bounds of the mechanism
+// (stated with each), never values a test plants: the loop must work on data it was not tuned on.
+#pragma once
+
+#include "dem/parameters.hpp"
+
+#include <string>
+#include <vector>
+
+namespace calibration {
+
+struct EffectCandidate {
+  std::string effect;     // name in the catalogue
+  std::string parameter;  // the loop's parameter, with its unit
+  double lo, hi;          // its range (lo: the effect off)
+  double probe;           // where the signature is computed
+  bool log_scale;         // searched in ln(value) (a stiffness ratio spanning decades)
+  std::string why_range;
+};
+
+// The catalogue's effects as loop candidates, in catalogue order.
+const std::vector<EffectCandidate>& effect_candidates();
+const EffectCandidate& effect_candidate(const std::string& effect);  // throws InputError if unknown
+
+// `base` with the candidate's effect at `value` (the other effects as in base). The machine
+// compliance's ratio is k_specimen / k_machine with k_specimen = E A / H (E: `specimen_E`, Pa).
+dem::Parameters with_effect(const dem::Parameters& base, const EffectCandidate& c, double value, double specimen_E);
+
+}  // namespace calibration

@@ -1,0 +1,134 @@
+// The measured-data loop (issue 13): fit the base model to a dataset, find the residual and its
+// structure, trace it to an effect of the catalogue by the signature each effect produces when the
+// model runs with it, add the best candidates with their parameter fitted, and keep one only if it
+// earns its place. `verify --suite measured` runs it and writes the report.
+//
+// 1. Fit. The base model's two scales, each by the rule the model obeys exactly or nearly so:
+//    E_c by E_target / E_model (every stiffness is proportional to E_c at fixed K_s/K_n, Eqs. 7-8),
+//    against the laboratory E when the dataset gives one (read by the unconfined test's internal
+//    gauges, the ISRM average over 40-60% of the peak) and else against the curves' own modulus in
+//    the dataset's strain measure; the bond strengths c and T together by the mean ratio of
+//    measured to computed peaks (a bond fails at a force, Eqs. 4-5: scaling both strengths scales
+//    the peak). phi and K_s/K_n stay the input's: their misfit is part of the residual.
+//    Before the fit, the model's own scatter at the start: three more realizations under changes
+//    of the bond strengths (x 1 +- 0.001, 1.002) that no measurement resolves; a 300-sphere
+//    specimen is chaotic (a 0.6% change moved one peak by 10%), so this scatter is part of every
+//    point's variance, and the fit moves a scale only when the mismatch exceeds it.
+// 2. Residual: calibration/curve_residual.hpp, per test and segment, against the stated
+//    uncertainty and the model's scatter; significant when chi2 lies above its 95% point for that
+//    many segments.
+// 3. Trace: each candidate (calibration/effect_candidates.hpp) run at its probe value; its signature
+//    is what it changes per segment, and it scores by the fraction of the residual's structure it
+//    explains (calibration::project), 0 when it pushes the wrong way.
+// 4. Add: the best `candidates_to_fit` fitted one at a time (a 1-D search on the fit tests, the
+//    strengths re-fitted at each value where the peaks move by more than their noise); judged by
+//    the Bayesian information criterion over segments, chi2 + k ln n (the segment is the
+//    observation: residuals along a curve are correlated), and by the held-out tests (every second
+//    confinement, never used to choose the value). A candidate is attributed only when it lowers
+//    the BIC, does not worsen the held-out tests, and leaves a residual the noise explains;
+//    otherwise the loop says "unexplained" and shows the best partial candidate.
+// Every model run is a job of (parameters, packing, pressures) recorded in the history as it
+// finishes: a resumed loop replays the same decisions and runs only what is missing.
+#pragma once
+
+#include "calibration/curve_residual.hpp"
+#include "calibration/dataset.hpp"
+#include "calibration/envelope.hpp"
+#include "calibration/history.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace calibration {
+
+struct LoopSettings {
+  dem::Parameters base;              // the start: the input's parameters
+  int jobs = 1;                      // tests at once
+  int candidates_to_fit = 2;         // the best-ranked candidates the add step fits
+  int fit_evaluations = 5;           // values of a candidate's parameter tried (each 1-2 envelopes)
+  // Stop fitting candidates at the first that is accepted and leaves a residual within the noise
+  // (in rank order: the simplest sufficient explanation; --quick), instead of fitting all
+  // candidates_to_fit and keeping the lowest BIC.
+  bool stop_at_first_sufficient = false;
+  nlohmann::json extra;              // what else the runs depend on (overrides, quick)
+  nlohmann::json as_json(const Dataset& d, const std::string& packing) const;
+};
+
+// The input of the loop's (and make-dataset's) tests: the input's keys (`overrides`) on top of
+// the tests to 3% axial strain (to the peak at every confinement, as calibrate runs them) and, with
+// `quick`, the 300-sphere specimen (calibration/parameter_set.hpp).
+std::vector<std::string> loop_overrides(bool quick, const std::vector<std::string>& overrides);
+// The loop's settings for `verify --suite measured [--quick]`: --quick tries 4 values per candidate
+// and stops at the first sufficient one.
+LoopSettings loop_settings(bool quick, const std::vector<std::string>& overrides, int jobs);
+
+// One model run: an envelope at the dataset's confinements and what it scores against the data.
+struct LoopRun {
+  std::string stage;                 // fit | trace | add
+  std::string label;                 // what was run
+  std::vector<EnvelopePoint> points;
+  std::vector<CurveResidual> residual;  // per scored test, in the dataset's order
+  ChiSquare all, fit, held_out;
+  double wall_s = 0.0;
+  bool reused = false;               // read back from the history
+};
+
+struct CandidateScore {
+  std::string effect, parameter;
+  double probe = 0.0;
+  Projection projection;
+  double chi2_at_probe = 0.0;
+};
+
+struct CandidateFit {
+  std::string effect, parameter;
+  double value = 0.0;
+  double sigma = NAN;                // 1-sd of the value from the chi2 curvature (NaN: not bounded)
+  double strength_scale = 1.0;       // of c and T at the value, relative to the base fit
+  LoopRun run;                       // at the fitted value
+  double bic = 0.0, delta_bic = 0.0; // delta against the base model (negative: better)
+  bool held_out_better = false;
+  bool within_noise = false;         // chi2 below its 95% point
+  bool accepted = false;
+  std::vector<std::pair<double, double>> path;  // (value, chi2 on the fit tests)
+};
+
+struct LoopOutcome {
+  std::string dataset;
+  double uncertainty_stress = 0.0, uncertainty_strain = 0.0;  // as used (stated or assumed)
+  bool uncertainty_stated = true;
+  std::string strain_measure;        // platen | gauge
+  double E_target = 0.0;             // Pa, what the elastic fit matched
+  std::string E_target_source;
+  dem::Parameters fitted;            // the base after step 1
+  // The model's own scatter at the start point (four realizations, measure_scatter): the sd of each
+  // test's peak (Pa) and of E (relative); part of every point's variance.
+  std::vector<double> scatter_peak_sd;
+  double scatter_E_relative = 0.0;
+  LoopRun base;
+  double chi2_95 = 0.0;              // for the base's segments
+  bool significant = false;
+  std::vector<CandidateScore> ranking;  // best first
+  std::vector<CandidateFit> fits;
+  std::string verdict;               // nothing_added | explained | unexplained
+  std::string effect;                // the attributed effect ("" unless explained)
+  double value = NAN, sigma = NAN;
+  std::vector<std::size_t> held_out; // indices of the held-out tests
+  int runs = 0, reused = 0;
+  double wall_s = 0.0;
+};
+
+// Runs (or resumes, from `history`) the loop; `say` gets a line per model run with its stage and
+// an ETA. Throws dem::InputError when the dataset has no curve to compare.
+LoopOutcome run_measured_loop(const Dataset& data, const dem::Particles& packing, const LoopSettings& s, History& history,
+                              const std::function<void(const std::string&)>& say = {});
+
+nlohmann::json to_json(const LoopOutcome& o);
+// DIR/report.json, report.md and report.html (curves before and after over the data, residuals,
+// the ranking, the fits).
+void write_loop_report(const std::string& dir, const Dataset& data, const LoopOutcome& o);
+
+}  // namespace calibration

@@ -1,0 +1,145 @@
+#include "calibration/curve_residual.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace calibration {
+
+std::string segment_name(CurveSegment s) {
+  switch (s) {
+    case CurveSegment::toe: return "toe";
+    case CurveSegment::linear: return "linear";
+    case CurveSegment::pre_peak: return "pre_peak";
+    case CurveSegment::peak: return "peak";
+  }
+  return "?";
+}
+
+namespace {
+// sigma_1 of the computed curve at strain e (linear between its rows; NaN outside them) and the
+// slope there (of the chord over a strain window of the strain uncertainty either side, at least
+// the row spacing: the slope the strain's error actually sees).
+std::pair<double, double> at_strain(const Curve& c, double e, double window) {
+  const auto& x = c.strain;
+  if (x.empty() || e < x.front() || e > x.back()) return {NAN, NAN};
+  auto value = [&](double at) {
+    at = std::clamp(at, x.front(), x.back());
+    const std::size_t j = static_cast<std::size_t>(std::lower_bound(x.begin(), x.end(), at) - x.begin());
+    if (j == 0) return c.sigma_1[0];
+    const double t = x[j] > x[j - 1] ? (at - x[j - 1]) / (x[j] - x[j - 1]) : 1.0;
+    return (1.0 - t) * c.sigma_1[j - 1] + t * c.sigma_1[j];
+  };
+  const double lo = std::max(x.front(), e - window), hi = std::min(x.back(), e + window);
+  const double slope = hi > lo ? (value(hi) - value(lo)) / (hi - lo) : 0.0;
+  return {value(e), slope};
+}
+}  // namespace
+
+std::vector<double> sample_curve(const Curve& computed, const std::vector<double>& strains) {
+  std::vector<double> v;
+  for (double e : strains) v.push_back(at_strain(computed, e, 0.0).first);
+  return v;
+}
+
+CurveResidual curve_residual(const Curve& measured, const Curve& computed, double p, const PointErrors& errors) {
+  const double u_stress = errors.stress, u_strain = errors.strain;
+  if (!(u_stress > 0.0) || !(u_strain >= 0.0))
+    throw std::invalid_argument("curve_residual: the stress uncertainty must be > 0 and the strain's >= 0");
+  if (!errors.model_variance.empty() && errors.model_variance.size() != measured.strain.size())
+    throw std::invalid_argument("curve_residual: the model variance needs one value per measured point");
+  if (measured.strain.size() != measured.sigma_1.size() || computed.strain.size() != computed.sigma_1.size() ||
+      measured.strain.empty() || computed.strain.size() < 2)
+    throw std::invalid_argument("curve_residual: a curve without points or with columns of other lengths");
+  for (std::size_t i = 1; i < computed.strain.size(); ++i)
+    if (!(computed.strain[i] >= computed.strain[i - 1]))
+      throw std::invalid_argument("curve_residual: the computed curve's strain is not monotonic");
+  CurveResidual r;
+  r.confining_pressure = p;
+  const auto peak = std::max_element(measured.sigma_1.begin(), measured.sigma_1.end());
+  const std::size_t i_peak = static_cast<std::size_t>(peak - measured.sigma_1.begin());
+  r.measured_peak = *peak;
+  r.computed_peak = *std::max_element(computed.sigma_1.begin(), computed.sigma_1.end());
+  const double q_peak = r.measured_peak - p;
+  std::array<double, 4> sum{}, sum2{}, var_sum{}, chi_sum{};
+  double all2 = 0.0;
+  int all = 0;
+  const double window = std::max(u_strain, (computed.strain.back() - computed.strain.front()) / computed.strain.size());
+  for (std::size_t i = 0; i < i_peak; ++i) {
+    const auto [s, slope] = at_strain(computed, measured.strain[i], window);
+    if (!std::isfinite(s)) continue;
+    const double model_var = errors.model_variance.empty() || !std::isfinite(errors.model_variance[i]) ? 0.0
+                                                                                                      : errors.model_variance[i];
+    const double var = u_stress * u_stress + slope * slope * u_strain * u_strain + model_var;
+    const double q = measured.sigma_1[i] - p;
+    const CurveSegment seg = q < toe_end_fraction * q_peak    ? CurveSegment::toe
+                             : q < linear_end_fraction * q_peak ? CurveSegment::linear
+                                                                : CurveSegment::pre_peak;
+    const double d = measured.sigma_1[i] - s;
+    const auto k = static_cast<std::size_t>(seg);
+    ++r.segment[k].points;
+    sum[k] += d;
+    sum2[k] += d * d;
+    var_sum[k] += var;
+    chi_sum[k] += d * d / var;
+    all2 += d * d;
+    ++all;
+  }
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (r.segment[k].points == 0) continue;
+    r.segment[k].mean = sum[k] / r.segment[k].points;
+    r.segment[k].rms = std::sqrt(sum2[k] / r.segment[k].points);
+    r.segment[k].sd = std::sqrt(var_sum[k] / r.segment[k].points);
+    r.segment[k].chi2 = chi_sum[k] / r.segment[k].points;
+  }
+  SegmentResidual& pk = r.segment[static_cast<std::size_t>(CurveSegment::peak)];
+  pk.points = 1;
+  pk.mean = r.measured_peak - r.computed_peak;
+  pk.rms = std::abs(pk.mean);
+  pk.sd = std::sqrt(u_stress * u_stress + errors.peak_model_variance);
+  pk.chi2 = (pk.mean / pk.sd) * (pk.mean / pk.sd);
+  r.post_peak_points = static_cast<int>(measured.sigma_1.size() - i_peak - 1);
+  r.rms = all > 0 ? std::sqrt(all2 / all) : 0.0;
+  r.rms_relative = r.rms / r.measured_peak;
+  return r;
+}
+
+ChiSquare chi_square(const std::vector<CurveResidual>& r) {
+  ChiSquare c;
+  for (const CurveResidual& t : r)
+    for (const SegmentResidual& s : t.segment) {
+      if (s.points == 0) continue;
+      c.value += s.chi2;
+      ++c.segments;
+    }
+  return c;
+}
+
+double chi_square_95(int n) {
+  if (n <= 0) return 0.0;
+  const double a = 2.0 / (9.0 * n), z = 1.6448536269514722;
+  return n * std::pow(1.0 - a + z * std::sqrt(a), 3);
+}
+
+std::vector<double> residual_features(const std::vector<CurveResidual>& r) {
+  std::vector<double> f;
+  for (const CurveResidual& t : r)
+    for (const SegmentResidual& s : t.segment) f.push_back(s.points > 0 ? s.mean / s.sd : 0.0);
+  return f;
+}
+
+Projection project(const std::vector<double>& r, const std::vector<double>& s) {
+  if (r.size() != s.size()) throw std::invalid_argument("project: residual and signature differ in length");
+  double rs = 0.0, rr = 0.0, ss = 0.0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    rs += r[i] * s[i];
+    rr += r[i] * r[i];
+    ss += s[i] * s[i];
+  }
+  Projection p;
+  if (rr <= 0.0 || ss <= 0.0 || rs <= 0.0) return p;
+  p.amplitude = rs / ss;
+  p.explained = rs * rs / (rr * ss);
+  return p;
+}
+
+}  // namespace calibration

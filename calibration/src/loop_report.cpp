@@ -1,0 +1,231 @@
+// The measured-data loop's report: report.json (every number), report.md (the tables) and
+// report.html (the tables and SVG plots: curves before and after over the data, residuals).
+#include "calibration/measured_loop.hpp"
+
+#include "dem/run_summary.hpp"
+#include "verification/svg_plot.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace calibration {
+
+using json = nlohmann::json;
+
+namespace {
+
+json or_null(double v) { return std::isfinite(v) ? json(v) : json(); }
+
+json residual_json(const CurveResidual& r) {
+  json seg = json::object();
+  for (CurveSegment s : scored_segments) {
+    const SegmentResidual& g = r.segment[static_cast<std::size_t>(s)];
+    seg[segment_name(s)] = {{"points", g.points}, {"mean_MPa", g.mean * 1e-6}, {"rms_MPa", g.rms * 1e-6},
+                            {"sd_MPa", g.sd * 1e-6}, {"chi2", g.chi2}};
+  }
+  return {{"confining_MPa", r.confining_pressure * 1e-6}, {"segments", seg}, {"post_peak_points_not_scored", r.post_peak_points},
+          {"measured_peak_MPa", r.measured_peak * 1e-6}, {"computed_peak_MPa", r.computed_peak * 1e-6},
+          {"rms_pre_peak_MPa", r.rms * 1e-6}, {"rms_pre_peak_relative", r.rms_relative}};
+}
+
+json run_json(const LoopRun& r) {
+  json res = json::array();
+  for (const CurveResidual& c : r.residual) res.push_back(residual_json(c));
+  return {{"stage", r.stage}, {"label", r.label}, {"chi2_all", r.all.value}, {"segments_all", r.all.segments},
+          {"chi2_fit_tests", r.fit.value}, {"chi2_held_out_tests", r.held_out.value}, {"residual", res}, {"wall_s", r.wall_s}};
+}
+
+std::string f4(double v) {
+  std::ostringstream os;
+  os << std::setprecision(4) << v;
+  return os.str();
+}
+
+// The error a reader compares before and after: the rms of the pre-peak residual over all tests,
+// relative to the measured peaks (percent).
+double rms_percent(const LoopRun& r) {
+  double s = 0.0;
+  for (const CurveResidual& c : r.residual) s += c.rms_relative * c.rms_relative;
+  return 100.0 * std::sqrt(s / static_cast<double>(r.residual.size()));
+}
+
+const CandidateFit* chosen_fit(const LoopOutcome& o) {
+  for (const CandidateFit& f : o.fits)
+    if (f.effect == o.effect) return &f;
+  return o.fits.empty() ? nullptr : &o.fits.front();
+}
+
+}  // namespace
+
+json to_json(const LoopOutcome& o) {
+  json ranking = json::array(), fits = json::array();
+  for (const CandidateScore& c : o.ranking)
+    ranking.push_back({{"effect", c.effect}, {"parameter", c.parameter}, {"probe", c.probe},
+                       {"explained_fraction", c.projection.explained}, {"amplitude", c.projection.amplitude},
+                       {"chi2_at_probe", c.chi2_at_probe}});
+  for (const CandidateFit& f : o.fits) {
+    json path = json::array();
+    for (const auto& [v, c] : f.path) path.push_back({v, c});
+    fits.push_back({{"effect", f.effect}, {"parameter", f.parameter}, {"value", f.value}, {"sigma", or_null(f.sigma)},
+                    {"strength_scale", f.strength_scale}, {"bic", f.bic}, {"delta_bic", f.delta_bic},
+                    {"held_out_better", f.held_out_better}, {"within_noise", f.within_noise}, {"accepted", f.accepted},
+                    {"path_value_chi2_fit_tests", path}, {"run", run_json(f.run)}, {"rms_percent", rms_percent(f.run)}});
+  }
+  json held = json::array();
+  for (std::size_t i : o.held_out) held.push_back(i);
+  const CandidateFit* after = o.verdict == "explained" ? chosen_fit(o) : nullptr;
+  return {{"dataset", o.dataset},
+          {"verdict", o.verdict},
+          {"effect", o.effect},
+          {"value", or_null(o.value)},
+          {"sigma", or_null(o.sigma)},
+          {"uncertainty", {{"stress_MPa", o.uncertainty_stress * 1e-6}, {"strain", o.uncertainty_strain},
+                           {"stated", o.uncertainty_stated}}},
+          {"strain_measure", o.strain_measure},
+          {"fit", {{"E_target_GPa", o.E_target * 1e-9}, {"E_target_source", o.E_target_source},
+                   {"E_c_GPa", o.fitted.contact.E_c * 1e-9}, {"c_MPa", o.fitted.contact.cohesion * 1e-6},
+                   {"T_MPa", o.fitted.contact.tensile_strength * 1e-6},
+                   {"phi_deg", o.fitted.contact.friction_angle * 180.0 / M_PI}, {"ks_kn", o.fitted.contact.ks_kn}}},
+          {"model_scatter", {{"peak_sd_MPa", [&] {
+                                json a = json::array();
+                                for (double v : o.scatter_peak_sd) a.push_back(v * 1e-6);
+                                return a;
+                              }()},
+                              {"E_sd_relative", o.scatter_E_relative}}},
+          {"base", run_json(o.base)},
+          {"chi2_95_base", o.chi2_95},
+          {"residual_significant", o.significant},
+          {"ranking", ranking},
+          {"fits", fits},
+          {"held_out_tests", held},
+          {"error_before_rms_percent", rms_percent(o.base)},
+          {"error_after_rms_percent", after ? json(rms_percent(after->run)) : json()},
+          {"chi2_before", o.base.all.value},
+          {"chi2_after", after ? json(after->run.all.value) : json()},
+          {"runs", o.runs},
+          {"runs_from_history", o.reused},
+          {"wall_s", o.wall_s}};
+}
+
+void write_loop_report(const std::string& dir_in, const Dataset& data, const LoopOutcome& o) {
+  const std::filesystem::path dir(dir_in);
+  std::filesystem::create_directories(dir);
+  const json j = to_json(o);
+  dem::write_json_file(dir / "report.json", j);
+  const CandidateFit* best = chosen_fit(o);
+  const bool gauge = o.strain_measure == "gauge";
+
+  std::ostringstream md;
+  md << "# Measured-data loop: " << o.dataset << "\n\n";
+  md << "**Verdict: " << o.verdict << "**";
+  if (o.verdict == "explained")
+    md << ": " << o.effect << " " << (best ? best->parameter : "") << " = " << f4(o.value)
+       << (std::isfinite(o.sigma) ? " +- " + f4(o.sigma) : std::string(" (sd not bounded)"));
+  md << "\n\n";
+  md << "Uncertainty per point: stress " << f4(o.uncertainty_stress * 1e-6) << " MPa, strain " << f4(o.uncertainty_strain)
+     << (o.uncertainty_stated ? " (stated by the dataset)" : " (not stated: 1% of full scale assumed)") << "; strain measure "
+     << o.strain_measure << ". " << o.runs << " model runs (" << o.reused << " from the history), " << f4(o.wall_s) << " s.\n\n";
+  md << "## 1. Fit of the base model\n\nE target " << f4(o.E_target * 1e-9) << " GPa (" << o.E_target_source << "): E_c "
+     << f4(o.fitted.contact.E_c * 1e-9) << " GPa; bond strengths c " << f4(o.fitted.contact.cohesion * 1e-6) << " MPa, T "
+     << f4(o.fitted.contact.tensile_strength * 1e-6) << " MPa (scaled together to the peaks); phi "
+     << f4(o.fitted.contact.friction_angle * 180.0 / M_PI) << " deg and K_s/K_n " << f4(o.fitted.contact.ks_kn)
+     << " as the input's.\n\nThe model's own scatter at the start (four realizations under bond-strength changes of 0.1-0.2%): "
+     << "peak sd";
+  for (double v : o.scatter_peak_sd) md << " " << f4(v * 1e-6);
+  md << " MPa (by confinement), E sd " << f4(100.0 * o.scatter_E_relative) << "%.\n\n";
+  md << "## 2. Residual of the base model (measured - computed sigma_1)\n\n"
+     << "| p (MPa) | toe mean / rms (MPa) | linear | pre-peak | peak (MPa) | chi2 |\n|---|---|---|---|---|---|\n";
+  for (const CurveResidual& r : o.base.residual) {
+    double chi = 0.0;
+    md << "| " << f4(r.confining_pressure * 1e-6);
+    for (CurveSegment s : scored_segments) {
+      const SegmentResidual& g = r.segment[static_cast<std::size_t>(s)];
+      chi += g.points > 0 ? g.chi2 : 0.0;
+      md << " | " << (g.points > 0 ? f4(g.mean * 1e-6) + (s == CurveSegment::peak ? "" : " / " + f4(g.rms * 1e-6)) : "-");
+    }
+    md << " | " << f4(chi) << " |\n";
+  }
+  md << "\nchi2 " << f4(o.base.all.value) << " over " << o.base.all.segments << " segments; its 95% point for noise alone "
+     << f4(o.chi2_95) << ": the residual is " << (o.significant ? "significant" : "within the noise") << ".\n\n";
+  if (!o.ranking.empty()) {
+    md << "## 3. Trace: each candidate's signature (the model run with it at the probe value)\n\n"
+       << "| effect | parameter | probe | explained fraction | amplitude | chi2 at probe |\n|---|---|---|---|---|---|\n";
+    for (const CandidateScore& c : o.ranking)
+      md << "| " << c.effect << " | " << c.parameter << " | " << f4(c.probe) << " | " << f4(c.projection.explained) << " | "
+         << f4(c.projection.amplitude) << " | " << f4(c.chi2_at_probe) << " |\n";
+    md << "\n## 4. Add: the best candidates fitted (held-out tests: ";
+    for (std::size_t k = 0; k < o.held_out.size(); ++k)
+      md << (k ? ", " : "") << "p " << f4(data.tests[o.held_out[k]].confining_pressure * 1e-6) << " MPa";
+    md << (o.held_out.empty() ? "none (fewer than 3 tests)" : "") << ")\n\n"
+       << "| effect | value | sd | strengths x | chi2 all (before " << f4(o.base.all.value) << ") | chi2 held out (before "
+       << f4(o.base.held_out.value) << ") | delta BIC | within noise | accepted |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const CandidateFit& f : o.fits)
+      md << "| " << f.effect << " | " << f4(f.value) << " | " << (std::isfinite(f.sigma) ? f4(f.sigma) : "-") << " | "
+         << f4(f.strength_scale) << " | " << f4(f.run.all.value) << " | " << f4(f.run.held_out.value) << " | " << f4(f.delta_bic)
+         << " | " << (f.within_noise ? "yes" : "no") << " | " << (f.accepted ? "yes" : "no") << " |\n";
+  }
+  md << "\n## Error before and after (rms of the pre-peak residual over the measured peak)\n\nbefore "
+     << f4(rms_percent(o.base)) << "%";
+  if (o.verdict == "explained" && best) md << ", after " << f4(rms_percent(best->run)) << "% (" << o.effect << ")";
+  else if (best) md << "; best candidate " << best->effect << " " << f4(rms_percent(best->run)) << "% (not attributed)";
+  md << "\n";
+
+  // Plots: each test's curves before and after over the data, and the residual before and after.
+  std::vector<std::string> svgs;
+  const LoopRun* after = best ? &best->run : nullptr;
+  std::size_t k = 0;
+  for (const MeasuredTest& t : data.tests) {
+    if (t.sigma_1.empty()) continue;
+    if (k >= o.base.points.size()) break;
+    verification::Plot p{"p = " + f4(t.confining_pressure * 1e-6) + " MPa", std::string("axial strain (") + o.strain_measure + ")",
+                         "sigma_1 (MPa)", {}};
+    verification::PlotSeries m{"measured", t.axial_strain, {}, true, false};
+    for (double s : t.sigma_1) m.y.push_back(s * 1e-6);
+    auto model = [&](const LoopRun& r, const std::string& label, bool dashed) {
+      verification::PlotSeries s{label, {}, {}, false, dashed};
+      const EnvelopePoint& e = r.points[k];
+      for (std::size_t i = 0; i < e.curve.size(); ++i) {
+        s.x.push_back(gauge ? e.gauge_axial_strain[i] : e.curve[i].first);
+        s.y.push_back(e.curve[i].second * 1e-6);
+      }
+      return s;
+    };
+    p.series = {m, model(o.base, "base model (fitted)", true)};
+    if (after) p.series.push_back(model(*after, "with " + best->effect, false));
+    svgs.push_back(verification::svg_chart(p));
+    ++k;
+  }
+  {
+    verification::Plot p{"Residual by segment (mean / sd), every test in order", "segment (toe, linear, pre-peak, peak per test)",
+                         "mean residual / sd", {}};
+    auto series = [&](const LoopRun& r, const std::string& label, bool dashed) {
+      verification::PlotSeries s{label, {}, {}, true, dashed};
+      int x = 0;
+      for (const CurveResidual& c : r.residual)
+        for (const SegmentResidual& g : c.segment) {
+          ++x;
+          if (g.points == 0) continue;
+          s.x.push_back(x);
+          s.y.push_back(g.mean / g.sd);
+        }
+      return s;
+    };
+    p.series = {series(o.base, "base", false)};
+    if (after) p.series.push_back(series(*after, "with " + best->effect, true));
+    svgs.push_back(verification::svg_chart(p));
+  }
+  std::ofstream(dir / "report.md") << md.str();
+  std::ostringstream html;
+  html << "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>Measured-data loop: " << o.dataset
+       << "</title><style>body{font-family:sans-serif;max-width:1200px;margin:auto}table{border-collapse:collapse}"
+          "td,th{border:1px solid #ccc;padding:2px 6px}</style></head><body><pre style=\"white-space:pre-wrap\">"
+       << md.str() << "</pre>";
+  for (const std::string& s : svgs) html << s << "\n";
+  html << "</body></html>\n";
+  std::ofstream(dir / "report.html") << html.str();
+}
+
+}  // namespace calibration

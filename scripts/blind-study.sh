@@ -1,0 +1,48 @@
+#!/bin/bash
+# The measured-data loop tested blind (issue 13): for each effect of the catalogue, a dataset with no
+# effect, and two distortions outside the catalogue, make-dataset writes an anonymous dataset
+# (caseNN: nothing in it names what made it; the key goes to OUT/keys/), the loop runs on it
+# (verify --suite measured --quick), and OUT/summary.md sets each verdict beside its key.
+#   scripts/blind-study.sh OUT [BIN_DIR]     (BIN_DIR: where verify and make-dataset are; build/bin)
+# The planted values are not the loop's probe values (calibration/effect_candidates.cpp).
+# ~6 min a case on 2 cores (the 300-sphere specimen).
+set -euo pipefail
+out=${1:?usage: scripts/blind-study.sh OUT [BIN_DIR]}
+bin=${2:-$(dirname "$0")/../build/bin}
+mkdir -p "$out/data" "$out/keys" "$out/loops"
+cases=(
+  "none|"
+  "machine_compliance|--effect machine_compliance=0.5"
+  "microcracks|--effect microcracks=0.3"
+  "bond_strength|--effect bond_strength=0.5"
+  "end_non_flatness|--effect end_non_flatness=0.001"
+  "end_friction|--effect end_friction=0.5"
+  "bond_moments|--effect bond_moments=0.5"
+  "load_cell_offset|--load-cell-offset-MPa 8"
+  "confining_mislabelled|--confining-label-factor 1.2"
+)
+echo "| case | planted | verdict | effect found | value | sd | error before -> after (%) | wall (s) |" > "$out/summary.md"
+echo "|---|---|---|---|---|---|---|---|" >> "$out/summary.md"
+n=0
+for c in "${cases[@]}"; do
+  n=$((n + 1))
+  id=$(printf "case%02d" $n)
+  planted=${c%%|*}
+  args=${c#*|}
+  [ -f "$out/data/$id/dataset.yaml" ] || "$bin/make-dataset" --quick --out "$out/data/$id" --key "$out/keys/$id.json" $args \
+    > "$out/keys/$id.log" 2>&1
+  resume=""
+  [ -f "$out/loops/$id/history.jsonl" ] && resume="--resume"
+  [ -f "$out/loops/$id/report.json" ] || "$bin/verify" --suite measured --quick --data "$out/data/$id" --out "$out/loops/$id" \
+    $resume > "$out/loops/$id.log" 2>&1
+  python3 - "$out/loops/$id/report.json" "$id" "$planted $args" >> "$out/summary.md" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+after = r["error_after_rms_percent"]
+val = "-" if r["value"] is None else "%.4g" % r["value"]
+sd = "-" if r["sigma"] is None else "%.2g" % r["sigma"]
+err = "%.3g" % r["error_before_rms_percent"] + (" -> %.3g" % after if after is not None else "")
+print(f"| {sys.argv[2]} | {sys.argv[3]} | {r['verdict']} | {r['effect'] or '-'} | {val} | {sd} | {err} | {r['wall_s']:.0f} |")
+PY
+  tail -1 "$out/summary.md"
+done

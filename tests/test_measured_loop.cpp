@@ -1,0 +1,240 @@
+// The measured-data loop's pieces that need no simulation (issue 13): the residual's segments,
+// its errors in both coordinates, chi-square and its 95% point, the projection that ranks the
+// candidates, the candidates' keys in the catalogue, and the dataset format's new fields.
+#include "calibration/curve_residual.hpp"
+#include "calibration/dataset.hpp"
+#include "calibration/effect_candidates.hpp"
+#include "dem/effects.hpp"
+#include "dem/input.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+using namespace calibration;
+
+namespace {
+
+// A linear rise sigma_1 = p + E e to q_peak at e_peak, then a linear drop to half of it.
+Curve linear_curve(double E, double q_peak, double p, int n) {
+  Curve c;
+  const double e_peak = q_peak / E;
+  for (int i = 0; i <= n; ++i) {
+    const double e = e_peak * i / n;
+    c.strain.push_back(e);
+    c.sigma_1.push_back(p + E * e);
+  }
+  for (int i = 1; i <= n / 4; ++i) {
+    c.strain.push_back(e_peak * (1.0 + 0.1 * i / (n / 4)));
+    c.sigma_1.push_back(p + q_peak * (1.0 - 0.5 * i / (n / 4)));
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST(CurveResidual, ExactMatchHasNoResidualAndEverySegmentIsScored) {
+  const Curve c = linear_curve(50e9, 200e6, 10e6, 100);
+  const CurveResidual r = curve_residual(c, c, 10e6, {1e6, 0.0, {}, 0.0});
+  for (CurveSegment s : scored_segments) {
+    EXPECT_GT(r.segment[static_cast<std::size_t>(s)].points, 0) << segment_name(s);
+    EXPECT_NEAR(r.segment[static_cast<std::size_t>(s)].mean, 0.0, 1e-6);
+    EXPECT_NEAR(r.segment[static_cast<std::size_t>(s)].chi2, 0.0, 1e-18);
+  }
+  // Points 0..29 lie below 30% of the peak deviator (q = 2 MPa i), 30..69 in 30-70%, 70..99 above;
+  // the peak row itself is the peak, the drop's 25 rows are post-peak.
+  EXPECT_EQ(r.segment[0].points, 30);
+  EXPECT_EQ(r.segment[1].points, 40);
+  EXPECT_EQ(r.segment[2].points, 30);
+  EXPECT_EQ(r.post_peak_points, 25);
+  EXPECT_EQ(chi_square({r}).segments, 4);
+}
+
+TEST(CurveResidual, AnOffsetReadsAsItsSizeOverTheUncertaintyInEverySegment) {
+  const Curve computed = linear_curve(50e9, 200e6, 0.0, 100);
+  Curve measured = computed;
+  for (double& s : measured.sigma_1) s += 5e6;
+  const CurveResidual r = curve_residual(measured, computed, 0.0, {2e6, 0.0, {}, 0.0});
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_NEAR(r.segment[k].mean, 5e6, 1.0);
+    EXPECT_NEAR(r.segment[k].chi2, 6.25, 1e-9);  // (5 / 2)^2
+  }
+  EXPECT_NEAR(chi_square({r}).value, 25.0, 1e-8);
+  const std::vector<double> f = residual_features({r});
+  ASSERT_EQ(f.size(), 4u);
+  for (double v : f) EXPECT_NEAR(v, 2.5, 1e-9);
+}
+
+TEST(CurveResidual, StrainErrorEntersThroughTheSlopeAndModelScatterAddsToTheVariance) {
+  const double E = 50e9, u_s = 1e6, u_e = 1e-4;
+  const Curve c = linear_curve(E, 200e6, 0.0, 400);
+  const CurveResidual r = curve_residual(c, c, 0.0, {u_s, u_e, {}, 0.0});
+  // On the straight rise var = u_s^2 + (E u_e)^2: sd = sqrt(1 + 25) MPa (the toe's first points
+  // see the chord from the curve's start, still slope E).
+  EXPECT_NEAR(r.segment[1].sd, std::sqrt(u_s * u_s + E * E * u_e * u_e), 1e-6 * r.segment[1].sd);
+  EXPECT_NEAR(r.segment[3].sd, u_s, 1e-9);  // the peak: stress alone
+  const std::vector<double> model_var(c.strain.size(), 9e12);  // (3 MPa)^2
+  const CurveResidual m = curve_residual(c, c, 0.0, {u_s, u_e, model_var, 16e12});
+  EXPECT_NEAR(m.segment[1].sd, std::sqrt(u_s * u_s + E * E * u_e * u_e + 9e12), 1e-6 * m.segment[1].sd);
+  EXPECT_NEAR(m.segment[3].sd, std::sqrt(u_s * u_s + 16e12), 1e-3);
+}
+
+TEST(CurveResidual, RefusesWhatItCannotCompare) {
+  const Curve c = linear_curve(50e9, 200e6, 0.0, 10);
+  Curve back = c;
+  std::swap(back.strain[3], back.strain[4]);
+  EXPECT_THROW(curve_residual(c, back, 0.0, {1e6, 0.0, {}, 0.0}), std::invalid_argument);
+  EXPECT_THROW(curve_residual(c, c, 0.0, {0.0, 0.0, {}, 0.0}), std::invalid_argument);
+  EXPECT_THROW(curve_residual(c, c, 0.0, {1e6, 0.0, {1.0, 2.0}, 0.0}), std::invalid_argument);
+}
+
+TEST(CurveResidual, SampledCurveIsLinearBetweenRowsAndNanOutside) {
+  const Curve c{{0.0, 1e-3, 2e-3}, {0.0, 50e6, 60e6}};
+  const std::vector<double> v = sample_curve(c, {5e-4, 1.5e-3, 3e-3, -1e-4});
+  EXPECT_NEAR(v[0], 25e6, 1e-6);
+  EXPECT_NEAR(v[1], 55e6, 1e-6);
+  EXPECT_TRUE(std::isnan(v[2]));
+  EXPECT_TRUE(std::isnan(v[3]));
+}
+
+TEST(ChiSquare, NinetyFivePercentPointMatchesTheTable) {
+  // Tables: 3.841 (1), 18.307 (10), 43.773 (30); Wilson-Hilferty is within 2.5% at n = 1.
+  EXPECT_NEAR(chi_square_95(1), 3.841, 0.025 * 3.841);
+  EXPECT_NEAR(chi_square_95(10), 18.307, 0.002 * 18.307);
+  EXPECT_NEAR(chi_square_95(30), 43.773, 0.001 * 43.773);
+  EXPECT_EQ(chi_square_95(0), 0.0);
+}
+
+TEST(Projection, ExplainsAScaledSignatureFullyAndAWrongWayOneNotAtAll) {
+  const std::vector<double> s{1.0, -2.0, 0.5, 0.0};
+  std::vector<double> r = s;
+  for (double& v : r) v *= 2.0;
+  Projection p = project(r, s);
+  EXPECT_NEAR(p.amplitude, 2.0, 1e-12);
+  EXPECT_NEAR(p.explained, 1.0, 1e-12);
+  for (double& v : r) v = -v;
+  EXPECT_EQ(project(r, s).explained, 0.0);  // the effect pushes the wrong way
+  EXPECT_EQ(project({0.0, 0.0, 1.0, 0.0}, {1.0, 0.0, 0.0, 0.0}).explained, 0.0);
+  // Half the residual along s, half across: explains |r.s|^2 / (|r|^2 |s|^2) = 0.5.
+  EXPECT_NEAR(project({1.0, 1.0}, {1.0, 0.0}).explained, 0.5, 1e-12);
+  EXPECT_THROW(project({1.0}, {1.0, 2.0}), std::invalid_argument);
+}
+
+TEST(EffectCandidates, EachSwitchesOnItsEffectAtItsProbeAndNoneAtItsLowerBound) {
+  const dem::Parameters base;
+  ASSERT_EQ(effect_candidates().size(), dem::effect_catalogue().size());  // every effect is a candidate
+  for (const EffectCandidate& c : effect_candidates()) {
+    ASSERT_LT(c.lo, c.probe) << c.effect;
+    ASSERT_LT(c.probe, c.hi) << c.effect;
+    const dem::Parameters on = with_effect(base, c, c.probe, 80e9);
+    const auto active = dem::active_effects(on);
+    if (c.effect == "end_friction") {  // acts through the platens' keys
+      EXPECT_EQ(on.platens.friction, c.probe);
+      continue;
+    }
+    EXPECT_NE(std::find(active.begin(), active.end(), c.effect), active.end()) << c.effect;
+    if (!c.log_scale) EXPECT_TRUE(dem::active_effects(with_effect(base, c, c.lo, 80e9)).empty()) << c.effect;
+  }
+  // The compliance ratio is k_specimen / k_machine with k_specimen = E A / H.
+  const dem::Parameters k = with_effect(base, effect_candidate("machine_compliance"), 0.5, 80e9);
+  const double A = M_PI * 0.25 * base.specimen.diameter * base.specimen.diameter;
+  EXPECT_NEAR(k.effects.at("machine_compliance.stiffness_N_per_m"), 80e9 * A / (base.specimen.height * 0.5), 1.0);
+  EXPECT_THROW(effect_candidate("no_such_effect"), dem::InputError);
+}
+
+namespace {
+std::filesystem::path scratch(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("rockdem_loop_" + name);
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+void write(const std::filesystem::path& f, const std::string& text) { std::ofstream(f) << text; }
+const char* header = "name: t\nstress_measure: sigma_1\n";
+}  // namespace
+
+TEST(DatasetFormat, ReadsLateralStrainUncertaintyStrainMeasureAndTestType) {
+  const auto d = scratch("fields");
+  write(d / "dataset.yaml", std::string(header) +
+                                "strain_measure: gauge\nuncertainty: {stress_MPa: 2, strain: 1e-4}\n"
+                                "specimen: {diameter_mm: 50, height_mm: 100}\n"
+                                "tests:\n  - {confining_MPa: 5, type: triaxial, file: a.csv}\n");
+  write(d / "a.csv", "# x\naxial_strain,axial_stress_MPa,lateral_strain\n0,5,0\n0.001,60,0.0003\n0.002,100,0.0008\n");
+  const Dataset ds = read_dataset(d.string());
+  EXPECT_EQ(ds.strain_measure, StrainMeasure::gauge);
+  EXPECT_DOUBLE_EQ(ds.uncertainty.stress, 2e6);
+  EXPECT_DOUBLE_EQ(ds.uncertainty.strain, 1e-4);
+  EXPECT_DOUBLE_EQ(ds.specimen_height, 0.1);
+  ASSERT_EQ(ds.tests.size(), 1u);
+  EXPECT_EQ(ds.tests[0].type, dem::TestKind::triaxial);
+  ASSERT_EQ(ds.tests[0].lateral_strain.size(), 3u);
+  EXPECT_DOUBLE_EQ(ds.tests[0].lateral_strain[2], 0.0008);
+  EXPECT_TRUE(ds.tests[0].volumetric_strain.empty());
+}
+
+TEST(DatasetFormat, RefusesMalformedDatasetsWithOneLineNamingTheProblem) {
+  const auto d = scratch("bad");
+  write(d / "a.csv", "axial_strain,axial_stress_MPa\n0,0\n0.001,50\n");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"bogus: 1\ntests:\n  - {confining_MPa: 0, file: a.csv}\n", "unknown key 'bogus'"},
+      {"tests:\n  - {confining_MPa: 0, file: a.csv, colour: red}\n", "unknown key 'colour'"},
+      {"tests:\n  - {confining_MPa: 5, type: uniaxial, file: a.csv}\n", "uniaxial needs 0"},
+      {"tests:\n  - {confining_MPa: 0, type: shear, file: a.csv}\n", "valid uniaxial | triaxial"},
+      {"strain_measure: laser\ntests:\n  - {confining_MPa: 0, file: a.csv}\n", "valid platen | ram | gauge | unknown"},
+      {"uncertainty: {stress_MPa: -1}\ntests:\n  - {confining_MPa: 0, file: a.csv}\n", "uncertainty.stress_MPa"},
+      {"uncertainty: {stress_MPa: 1, strian: 1}\ntests:\n  - {confining_MPa: 0, file: a.csv}\n", "unknown key 'strian'"},
+      {"laboratory: {E: 50}\ntests:\n  - {confining_MPa: 0, file: a.csv}\n", "unknown key 'E'"},
+  };
+  for (const auto& [yaml, message] : cases) {
+    write(d / "dataset.yaml", std::string(header) + yaml);
+    try {
+      read_dataset(d.string());
+      ADD_FAILURE() << "accepted: " << yaml;
+    } catch (const dem::InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(message), std::string::npos) << m;
+      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    }
+  }
+  write(d / "dataset.yaml", std::string(header) + "tests:\n  - {confining_MPa: 0, file: b.csv}\n");
+  write(d / "b.csv", "axial_strain,axial_stress_MPa,temperature\n0,0,20\n");
+  EXPECT_THROW(read_dataset(d.string()), dem::InputError);  // unknown column
+  write(d / "b.csv", "axial_strain,axial_stress_MPa,lateral_strain\n0,0,0\n0.001,50\n");
+  EXPECT_THROW(read_dataset(d.string()), dem::InputError);  // a row without its lateral strain
+}
+
+TEST(DatasetFormat, WrittenDatasetReadsBackToItsPrecision) {
+  const auto d = scratch("roundtrip");
+  Dataset w;
+  w.name = "roundtrip";
+  w.rock = "model rock";
+  w.stress_measure = "sigma_1";
+  w.strain_measure = StrainMeasure::platen;
+  w.uncertainty = {2.5e6, 1.2e-4};
+  w.specimen_diameter = 8e-3;
+  w.specimen_height = 16e-3;
+  w.laboratory.E = 71.25e9;
+  w.laboratory.nu = 0.25;
+  for (double p : {0.0, 10e6}) {
+    MeasuredTest t;
+    t.confining_pressure = p;
+    t.type = p > 0 ? dem::TestKind::triaxial : dem::TestKind::uniaxial;
+    t.axial_strain = {0.0, 1e-3, 2.123456789e-3};
+    t.sigma_1 = {p, p + 70e6, p + 123.456789e6};
+    t.lateral_strain = {0.0, 2e-4, 6e-4};
+    w.tests.push_back(t);
+  }
+  write_dataset(d.string(), w, "a test", "written by a test");
+  const Dataset r = read_dataset(d.string());
+  EXPECT_EQ(r.name, "roundtrip");
+  EXPECT_DOUBLE_EQ(r.uncertainty.stress, 2.5e6);
+  EXPECT_NEAR(r.laboratory.E, 71.25e9, 1.0);
+  ASSERT_EQ(r.tests.size(), 2u);
+  EXPECT_EQ(r.tests[1].type, dem::TestKind::triaxial);
+  EXPECT_NEAR(r.tests[1].sigma_1[2], 10e6 + 123.456789e6, 1.0);
+  EXPECT_NEAR(r.tests[1].axial_strain[2], 2.123456789e-3, 1e-12);
+  EXPECT_NEAR(r.tests[0].lateral_strain[2], 6e-4, 1e-15);
+  EXPECT_NEAR(r.tests[1].peak_sigma_1, 10e6 + 123.456789e6, 1.0);
+}

@@ -1,0 +1,87 @@
+// The measured-data loop blind (issue 13), on the 300-sphere specimen of --quick: a dataset the model
+// made with an effect nobody declares in it (calibration/synthetic_dataset.hpp, what make-dataset
+// writes), the loop run on it with exactly the settings of `verify --suite measured --quick`. The
+// planted values differ from the loop's probe values (calibration/effect_candidates.cpp).
+// scripts/blind-study.sh runs every effect of the catalogue and two distortions outside it.
+#include "calibration/deformability.hpp"
+#include "calibration/effect_candidates.hpp"
+#include "calibration/measured_loop.hpp"
+#include "calibration/strength_calibration.hpp"
+#include "calibration/synthetic_dataset.hpp"
+#include "dem/packing.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace calibration;
+
+namespace {
+
+struct Blind {
+  LoopSettings settings = loop_settings(true, {}, 2);
+  dem::Particles packing = dem::make_specimen(settings.base);
+
+  Dataset make(const std::string& effect, double value, const SyntheticOptions& o = {}) const {
+    dem::Parameters p = settings.base;
+    if (!effect.empty()) {
+      const double E = elastic_sweep(packing, p, {{p.contact.E_c, p.contact.ks_kn}}, 1).front().E;
+      p = with_effect(p, effect_candidate(effect), value, E);
+    }
+    return synthetic_dataset("case", p, packing, o, settings.jobs);
+  }
+
+  LoopOutcome loop(const Dataset& d, const std::string& dir, bool resume = false) const {
+    const auto path = std::filesystem::temp_directory_path() / ("rockdem_loop_run_" + dir);
+    if (!resume) std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+    History h(path / "history.jsonl", settings.as_json(d, packing_fingerprint(packing)), resume);
+    return run_measured_loop(d, packing, settings, h);
+  }
+};
+
+double error_before(const LoopOutcome& o) { return to_json(o)["error_before_rms_percent"].get<double>(); }
+double error_after(const LoopOutcome& o) { return to_json(o)["error_after_rms_percent"].get<double>(); }
+
+}  // namespace
+
+// Machine compliance at k_specimen / k_machine = 0.5, curves from the ram: the loop must name it,
+// recover the ratio within 10% and cut the pre-peak error at least 3x (measured: see the note).
+TEST(MeasuredLoop, NamesAPlantedMachineComplianceRecoversItAndCutsTheError) {
+  const Blind b;
+  const LoopOutcome o = b.loop(b.make("machine_compliance", 0.5), "compliance");
+  ASSERT_EQ(o.verdict, "explained");
+  EXPECT_EQ(o.effect, "machine_compliance");
+  EXPECT_NEAR(o.value, 0.5, 0.05);
+  EXPECT_GE(error_before(o), 3.0 * error_after(o));
+  EXPECT_EQ(o.ranking.front().effect, "machine_compliance");
+}
+
+// No effect: the residual is the noise and the model's own scatter, and nothing is added. Then the
+// loop is cut back to its first two model runs and resumed: the same outcome, those two read back.
+TEST(MeasuredLoop, AddsNothingWithoutAnEffectAndResumesToTheSameOutcome) {
+  const Blind b;
+  const Dataset d = b.make("", 0.0);
+  const LoopOutcome o = b.loop(d, "none");
+  EXPECT_EQ(o.verdict, "nothing_added");
+  EXPECT_TRUE(o.fits.empty());
+  EXPECT_LE(o.base.all.value, o.chi2_95);
+
+  const auto history = std::filesystem::temp_directory_path() / "rockdem_loop_run_none" / "history.jsonl";
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(history);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+  }
+  ASSERT_GE(lines.size(), 4u);  // settings + at least three runs
+  {
+    std::ofstream out(history, std::ios::trunc);
+    for (int k = 0; k < 3; ++k) out << lines[k] << "\n";
+  }
+  const LoopOutcome again = b.loop(d, "none", true);
+  EXPECT_EQ(again.reused, 2);
+  EXPECT_EQ(again.runs, o.runs);
+  EXPECT_EQ(again.verdict, o.verdict);
+  EXPECT_EQ(again.base.all.value, o.base.all.value);  // bit for bit: jobs are pure functions
+}
