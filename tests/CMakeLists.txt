@@ -98,6 +98,27 @@ add_test(NAME cli_calibrate_mpi_ranks_agree
          COMMAND ${CMAKE_COMMAND} -DCALIBRATE=${calibrate_exe} -DMPIEXEC=${MPIEXEC_EXECUTABLE}
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/calibrate_ranks -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibrate_ranks.cmake)
 set_tests_properties(cli_calibrate_mpi_ranks_agree PROPERTIES LABELS integration)
+# The measured-data loop's programs (issue 13): make-dataset keeps its key apart, the loop writes its
+# report; bad input gives one line and exit 2.
+set(make_dataset_exe $<TARGET_FILE:make-dataset>)
+set(verify_exe $<TARGET_FILE:verify>)
+add_test(NAME cli_measured_loop
+         COMMAND ${CMAKE_COMMAND} -DMAKE_DATASET=${make_dataset_exe} -DVERIFY=${verify_exe}
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/measured_loop -P ${CMAKE_CURRENT_SOURCE_DIR}/check_measured_loop.cmake)
+set_tests_properties(cli_measured_loop PROPERTIES LABELS integration)
+add_test(NAME cli_make_dataset_key_inside COMMAND ${make_dataset_exe} --quick --out ${CMAKE_CURRENT_BINARY_DIR}/md_bad
+         --key ${CMAKE_CURRENT_BINARY_DIR}/md_bad/key.json)
+set_tests_properties(cli_make_dataset_key_inside PROPERTIES PASS_REGULAR_EXPRESSION
+                     "^make-dataset: --key .* lies inside --out .*: the key must stay outside the dataset\n$")
+add_test(NAME cli_make_dataset_unknown_effect COMMAND ${make_dataset_exe} --quick --out ${CMAKE_CURRENT_BINARY_DIR}/md_bad2
+         --key ${CMAKE_CURRENT_BINARY_DIR}/md_bad2_key.json --effect gremlins=1)
+set_tests_properties(cli_make_dataset_unknown_effect PROPERTIES PASS_REGULAR_EXPRESSION
+                     "^make-dataset: unknown effect 'gremlins' \\(valid: bond_strength, .*\\)\n$")
+add_test(NAME cli_verify_measured_without_data COMMAND ${verify_exe} --suite measured --out ${CMAKE_CURRENT_BINARY_DIR}/vm_bad)
+set_tests_properties(cli_verify_measured_without_data PROPERTIES PASS_REGULAR_EXPRESSION "^verify: --suite measured needs --data DATASET\n$")
+add_test(NAME cli_verify_measured_malformed_data COMMAND ${verify_exe} --suite measured --data ${CMAKE_CURRENT_SOURCE_DIR}
+         --out ${CMAKE_CURRENT_BINARY_DIR}/vm_bad)
+set_tests_properties(cli_verify_measured_malformed_data PROPERTIES PASS_REGULAR_EXPRESSION "^verify: dataset: '.*' does not exist\n$")
 add_test(NAME cli_calibrate_missing_dataset COMMAND ${calibrate_exe} --target ${CMAKE_CURRENT_BINARY_DIR}/no_such_dataset --out ${CMAKE_CURRENT_BINARY_DIR}/calibrate_bad)
 set_tests_properties(cli_calibrate_missing_dataset PROPERTIES PASS_REGULAR_EXPRESSION "^calibrate: dataset: '.*no_such_dataset' does not exist\n$")
 add_test(NAME cli_calibrate_reversed_bounds COMMAND ${calibrate_exe} --target ${PROJECT_SOURCE_DIR}/data/ldb_granite_martin1997 --c-MPa 500,100 --out ${CMAKE_CURRENT_BINARY_DIR}/calibrate_bad)

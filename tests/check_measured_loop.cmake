@@ -1,68 +1,56 @@
-# The measured-data loop blind on a dataset the model made (issue 13): make-dataset writes an anonymous
-# dataset (MAKE_ARGS: the effect or distortion; the key goes elsewhere), verify --suite measured
-# --quick runs the loop on it, and report.json must give VERDICT; with EFFECT, that effect, its value
-# within TOLERANCE (relative) of VALUE, and the pre-peak rms error cut at least 3x. With RESUME, the
-# finished loop's history is cut back to its first two model runs and the loop resumed: the same
-# verdict and chi2, those two runs read back and not run again.
+# make-dataset and `verify --suite measured` from the command line (issue 13; the loop's decisions
+# are tested in tests/test_measured_loop_run.cpp): a dataset made with an effect names nothing of
+# what made it (the key goes to its own file), and the loop on a dataset without an effect writes
+# its report and says "nothing_added".
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
-separate_arguments(make_args UNIX_COMMAND "${MAKE_ARGS}")
-execute_process(COMMAND ${MAKE_DATASET} --quick --out ${OUT}/data --key ${OUT}/key.json ${make_args}
-                RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_VARIABLE log)
+execute_process(COMMAND ${MAKE_DATASET} --quick --out ${OUT}/blind --key ${OUT}/blind_key.json
+                        --effect microcracks=0.3 --set effects.bond_strength.lognormal_cv=0.2
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "make-dataset failed (${rc}): ${err}")
 endif()
-file(READ ${OUT}/data/dataset.yaml yaml)
-foreach(word effect compliance crack friction moment heterogeneity flatness offset label)
-  string(FIND "${yaml}" "${word}" at)
-  if(NOT at EQUAL -1)
-    message(FATAL_ERROR "the dataset names what made it ('${word}'): ${yaml}")
-  endif()
+file(GLOB files ${OUT}/blind/*)
+foreach(f ${files})
+  file(READ ${f} text)
+  foreach(word effect crack strength lognormal fraction compliance friction moment flatness)
+    string(FIND "${text}" "${word}" at)
+    if(NOT at EQUAL -1)
+      message(FATAL_ERROR "${f} names what made it ('${word}')")
+    endif()
+  endforeach()
 endforeach()
-execute_process(COMMAND ${VERIFY} --suite measured --quick --data ${OUT}/data --out ${OUT}/loop
+file(READ ${OUT}/blind_key.json key)
+string(JSON fraction GET "${key}" effects microcracks fraction)
+string(JSON cv GET "${key}" parameters effects bond_strength.lognormal_cv)
+if(NOT fraction EQUAL 0.3 OR NOT cv EQUAL 0.2)
+  message(FATAL_ERROR "the key lacks what made the dataset: ${key}")
+endif()
+
+execute_process(COMMAND ${MAKE_DATASET} --quick --out ${OUT}/plain --key ${OUT}/plain_key.json
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "make-dataset failed (${rc}): ${err}")
+endif()
+execute_process(COMMAND ${VERIFY} --suite measured --quick --data ${OUT}/plain --out ${OUT}/loop
                 RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_VARIABLE log)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "the loop failed (${rc}): ${err}")
 endif()
-message(STATUS "${log}")
-file(READ ${OUT}/loop/report.json report)
-string(JSON verdict GET "${report}" verdict)
-if(NOT verdict STREQUAL VERDICT)
-  message(FATAL_ERROR "verdict ${verdict}, expected ${VERDICT}: ${err}")
+if(NOT log MATCHES "verdict: nothing_added")
+  message(FATAL_ERROR "verdict: ${log}")
 endif()
-if(EFFECT)
-  string(JSON effect GET "${report}" effect)
-  string(JSON value GET "${report}" value)
-  string(JSON before GET "${report}" error_before_rms_percent)
-  string(JSON after GET "${report}" error_after_rms_percent)
-  if(NOT effect STREQUAL EFFECT)
-    message(FATAL_ERROR "attributed to ${effect}, expected ${EFFECT}")
-  endif()
-  # (CMake has no floating-point arithmetic: python3, which every Debian machine has, compares.)
-  execute_process(COMMAND python3 -c "import sys; v,t,tol,b,a=map(float,sys.argv[1:]); sys.exit(0 if abs(v-t)<=tol*t and b>=3*a else 1)"
-                          ${value} ${VALUE} ${TOLERANCE} ${before} ${after} RESULT_VARIABLE bad)
-  if(NOT bad EQUAL 0)
-    message(FATAL_ERROR "${EFFECT}: value ${value} against ${VALUE} (tolerance ${TOLERANCE}), error ${before}% -> ${after}% (needs 3x)")
-  endif()
-  message(STATUS "${EFFECT}: ${value} (planted ${VALUE}), error ${before}% -> ${after}%")
+if(NOT err MATCHES "\\[fit\\] run 1 \\(start\\).*ETA")
+  message(FATAL_ERROR "no progress line per model run: ${err}")
 endif()
-if(RESUME)
-  string(JSON chi2 GET "${report}" chi2_before)
-  file(STRINGS ${OUT}/loop/history.jsonl lines)
-  list(SUBLIST lines 0 3 kept)
-  list(JOIN kept "\n" text)
-  file(WRITE ${OUT}/loop/history.jsonl "${text}\n")
-  file(REMOVE ${OUT}/loop/report.json)
-  execute_process(COMMAND ${VERIFY} --suite measured --quick --data ${OUT}/data --out ${OUT}/loop --resume
-                  RESULT_VARIABLE rc ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "the resumed loop failed (${rc}): ${err}")
+foreach(f report.json report.md report.html history.jsonl)
+  if(NOT EXISTS ${OUT}/loop/${f})
+    message(FATAL_ERROR "the loop wrote no ${f}")
   endif()
-  file(READ ${OUT}/loop/report.json again)
-  string(JSON verdict2 GET "${again}" verdict)
-  string(JSON chi2b GET "${again}" chi2_before)
-  string(JSON reused GET "${again}" runs_from_history)
-  if(NOT verdict2 STREQUAL verdict OR NOT chi2b STREQUAL chi2 OR NOT reused EQUAL 2)
-    message(FATAL_ERROR "resumed: verdict ${verdict2} chi2 ${chi2b} (${reused} runs reused), uninterrupted: ${verdict} ${chi2}")
-  endif()
+endforeach()
+# A second start on the same --out without --resume is refused (the history is never overwritten).
+execute_process(COMMAND ${VERIFY} --suite measured --quick --data ${OUT}/plain --out ${OUT}/loop
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "exists; continue it with --resume")
+  message(FATAL_ERROR "a second start was not refused (${rc}): ${err}")
 endif()

@@ -89,26 +89,31 @@ int main(int argc, char** argv) {
     overrides = calibration::loop_overrides(quick, overrides);  // the loop's own test settings
     dem::Parameters p = dem::read_parameters("", overrides);
     if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    // Every --effect checked before anything runs: (candidate, value).
+    std::vector<std::pair<const calibration::EffectCandidate*, double>> planted;
+    for (const std::string& e : effects) {
+      const auto eq = e.find('=');
+      if (eq == std::string::npos) throw dem::InputError("make-dataset: --effect " + e + ": expected NAME=VALUE");
+      const calibration::EffectCandidate& c = calibration::effect_candidate(e.substr(0, eq));
+      double v = NAN;
+      try {
+        v = std::stod(e.substr(eq + 1));
+      } catch (const std::exception&) {
+      }
+      if (!(v >= c.lo && v <= c.hi))
+        throw dem::InputError("make-dataset: --effect " + e + ": " + c.parameter + " valid [" + std::to_string(c.lo) + ", " +
+                              std::to_string(c.hi) + "]");
+      planted.emplace_back(&c, v);
+    }
     const dem::Particles packing = dem::make_specimen(p);
     nlohmann::json key_json = {{"effects", nlohmann::json::object()}, {"overrides", overrides}};
-    if (!effects.empty()) {
+    if (!planted.empty()) {
       // The compliance ratio is against the base specimen's stiffness (the elastic probe's E).
       const double E = calibration::elastic_sweep(packing, p, {{p.contact.E_c, p.contact.ks_kn}}, jobs).front().E;
       key_json["specimen_E_Pa"] = E;
-      for (const std::string& e : effects) {
-        const auto eq = e.find('=');
-        if (eq == std::string::npos) throw dem::InputError("make-dataset: --effect " + e + ": expected NAME=VALUE");
-        const calibration::EffectCandidate& c = calibration::effect_candidate(e.substr(0, eq));
-        double v = NAN;
-        try {
-          v = std::stod(e.substr(eq + 1));
-        } catch (const std::exception&) {
-        }
-        if (!(v >= c.lo && v <= c.hi))
-          throw dem::InputError("make-dataset: --effect " + e + ": " + c.parameter + " valid [" + std::to_string(c.lo) + ", " +
-                                std::to_string(c.hi) + "]");
-        p = calibration::with_effect(p, c, v, E);
-        key_json["effects"][c.effect] = {{c.parameter, v}};
+      for (const auto& [c, v] : planted) {
+        p = calibration::with_effect(p, *c, v, E);
+        key_json["effects"][c->effect] = {{c->parameter, v}};
       }
     }
     std::cerr << "make-dataset: " << pressures.size() << " tests on " << packing.size() << " spheres" << std::endl;

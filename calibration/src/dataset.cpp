@@ -201,6 +201,28 @@ Dataset read_dataset(const std::string& path_in) {
   return d;
 }
 
+namespace {
+// The `laboratory:` line of a dataset ("" when no value is given), `precision` significant digits.
+std::string laboratory_yaml(const LaboratoryValues& lab, int precision) {
+  std::vector<std::string> values;
+  auto put = [&](const char* key, double v) {
+    if (!std::isfinite(v)) return;
+    std::ostringstream os;
+    os.precision(precision);
+    os << key << ": " << v;
+    values.push_back(os.str());
+  };
+  put("E_GPa", lab.E * 1e-9);
+  put("nu", lab.nu);
+  put("direct_tension_MPa", lab.direct_tension * 1e-6);
+  put("brazilian_MPa", lab.brazilian * 1e-6);
+  if (values.empty()) return "";
+  std::string line = "laboratory: {";
+  for (std::size_t i = 0; i < values.size(); ++i) line += (i ? ", " : "") + values[i];
+  return line + "}\n";
+}
+}  // namespace
+
 void write_dataset(const std::string& dir_in, const std::string& name, const dem::Parameters& p,
                    const std::vector<EnvelopePoint>& points, const std::string& packing,
                    const LaboratoryValues& laboratory) {
@@ -215,23 +237,8 @@ void write_dataset(const std::string& dir_in, const std::string& name, const dem
     << "known: {c_MPa: " << p.contact.cohesion * 1e-6 << ", phi_deg: " << p.contact.friction_angle * 180.0 / M_PI
     << ", T_MPa: " << p.contact.tensile_strength * 1e-6 << ", E_c_GPa: " << p.contact.E_c * 1e-9
     << ", ks_kn: " << p.contact.ks_kn << "}\n";
-  std::vector<std::string> lab;
-  auto put = [&lab](const char* key, double v) {
-    if (!std::isfinite(v)) return;
-    std::ostringstream os;
-    os.precision(17);
-    os << key << ": " << v;
-    lab.push_back(os.str());
-  };
-  put("E_GPa", laboratory.E * 1e-9);
-  put("nu", laboratory.nu);
-  put("direct_tension_MPa", laboratory.direct_tension * 1e-6);
-  put("brazilian_MPa", laboratory.brazilian * 1e-6);
-  if (!lab.empty()) {
-    y << "# E, nu: the elastic probe (verify's Liao measure); direct tension: the peak of a tension test\nlaboratory: {";
-    for (std::size_t i = 0; i < lab.size(); ++i) y << (i ? ", " : "") << lab[i];
-    y << "}\n";
-  }
+  if (const std::string lab = laboratory_yaml(laboratory, 17); !lab.empty())
+    y << "# E, nu: the elastic probe (verify's Liao measure); direct tension: the peak of a tension test\n" << lab;
   y << "stress_measure: sigma_1\ntests:\n";
   for (const EnvelopePoint& e : points) {
     const std::string file = "p" + std::to_string(static_cast<int>(std::lround(e.confining_pressure * 1e-6))) + ".csv";
@@ -256,23 +263,7 @@ void write_dataset(const std::string& dir_in, const Dataset& d, const std::strin
     y << "uncertainty: {stress_MPa: " << d.uncertainty.stress * 1e-6 << ", strain: " << d.uncertainty.strain << "}\n";
   if (std::isfinite(d.specimen_diameter) && std::isfinite(d.specimen_height))
     y << "specimen: {diameter_mm: " << d.specimen_diameter * 1e3 << ", height_mm: " << d.specimen_height * 1e3 << "}\n";
-  std::vector<std::string> lab;
-  auto put = [&lab](const char* key, double v) {
-    if (!std::isfinite(v)) return;
-    std::ostringstream os;
-    os.precision(10);
-    os << key << ": " << v;
-    lab.push_back(os.str());
-  };
-  put("E_GPa", d.laboratory.E * 1e-9);
-  put("nu", d.laboratory.nu);
-  put("direct_tension_MPa", d.laboratory.direct_tension * 1e-6);
-  put("brazilian_MPa", d.laboratory.brazilian * 1e-6);
-  if (!lab.empty()) {
-    y << "laboratory: {";
-    for (std::size_t i = 0; i < lab.size(); ++i) y << (i ? ", " : "") << lab[i];
-    y << "}\n";
-  }
+  y << laboratory_yaml(d.laboratory, 10);
   y << "tests:\n";
   for (const MeasuredTest& t : d.tests) {
     y << "  - {confining_MPa: " << t.confining_pressure * 1e-6

@@ -70,7 +70,7 @@ json to_json(const LoopOutcome& o) {
     json path = json::array();
     for (const auto& [v, c] : f.path) path.push_back({v, c});
     fits.push_back({{"effect", f.effect}, {"parameter", f.parameter}, {"value", f.value}, {"sigma", or_null(f.sigma)},
-                    {"strength_scale", f.strength_scale}, {"bic", f.bic}, {"delta_bic", f.delta_bic},
+                    {"strength_scale", f.strength_scale}, {"E_c_scale", f.E_scale}, {"bic", f.bic}, {"delta_bic", f.delta_bic},
                     {"held_out_better", f.held_out_better}, {"within_noise", f.within_noise}, {"accepted", f.accepted},
                     {"path_value_chi2_fit_tests", path}, {"run", run_json(f.run)}, {"rms_percent", rms_percent(f.run)}});
   }
@@ -160,11 +160,11 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
     for (std::size_t k = 0; k < o.held_out.size(); ++k)
       md << (k ? ", " : "") << "p " << f4(data.tests[o.held_out[k]].confining_pressure * 1e-6) << " MPa";
     md << (o.held_out.empty() ? "none (fewer than 3 tests)" : "") << ")\n\n"
-       << "| effect | value | sd | strengths x | chi2 all (before " << f4(o.base.all.value) << ") | chi2 held out (before "
+       << "| effect | value | sd | E_c x, strengths x | chi2 all (before " << f4(o.base.all.value) << ") | chi2 held out (before "
        << f4(o.base.held_out.value) << ") | delta BIC | within noise | accepted |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const CandidateFit& f : o.fits)
       md << "| " << f.effect << " | " << f4(f.value) << " | " << (std::isfinite(f.sigma) ? f4(f.sigma) : "-") << " | "
-         << f4(f.strength_scale) << " | " << f4(f.run.all.value) << " | " << f4(f.run.held_out.value) << " | " << f4(f.delta_bic)
+         << f4(f.E_scale) << ", " << f4(f.strength_scale) << " | " << f4(f.run.all.value) << " | " << f4(f.run.held_out.value) << " | " << f4(f.delta_bic)
          << " | " << (f.within_noise ? "yes" : "no") << " | " << (f.accepted ? "yes" : "no") << " |\n";
   }
   md << "\n## Error before and after (rms of the pre-peak residual over the measured peak)\n\nbefore "

@@ -152,8 +152,8 @@ public:
        const std::function<void(const std::string&)>& say)
       : d_(d), packing_(packing), s_(s), history_(h), say_(say) {
     for (std::size_t i = 0; i < d.tests.size(); ++i)
-      if (!d.tests[i].sigma_1.empty()) scored_.push_back(i);
-    if (scored_.empty()) throw dem::InputError("verify --suite measured: dataset " + d.name + " has no curve to compare (only peaks)");
+      if (!d.tests[i].sigma_1.empty() && d.tests[i].in_envelope) scored_.push_back(i);  // use: excluded stays out
+    if (scored_.empty()) throw dem::InputError("verify --suite measured: dataset " + d.name + " has no curve to compare (only peaks, or every curve use: excluded)");
     std::sort(scored_.begin(), scored_.end(),
               [&](std::size_t a, std::size_t b) { return d.tests[a].confining_pressure < d.tests[b].confining_pressure; });
     for (std::size_t i : scored_) pressures_.push_back(d.tests[i].confining_pressure);
@@ -191,7 +191,7 @@ public:
 private:
   // Planned runs for the ETA: fit 3, trace one per candidate, add ~1.5 per fit evaluation.
   int planned() const {
-    return 6 + static_cast<int>(effect_candidates().size()) +
+    return 6 + 2 * static_cast<int>(effect_candidates().size()) +
            s_.candidates_to_fit * (s_.fit_evaluations * 3 / 2 + 1);
   }
 
@@ -300,7 +300,9 @@ private:
     }
     std::vector<double> E;
     for (const LoopRun& r : runs) E.push_back(model_E(r));
-    E_scatter_ = std::sqrt(variance(E)) / model_E(start);
+    E_mean_start_ = 0.0;
+    for (double x : E) E_mean_start_ += x / static_cast<double>(E.size());
+    E_scatter_ = std::sqrt(variance(E)) / E_mean_start_;
     o_.scatter_E_relative = E_scatter_;
     score(start);
   }
@@ -327,12 +329,20 @@ private:
     dem::Parameters p = s_.base;
     LoopRun r = run("fit", "start", p);
     measure_scatter(p, r);
+    // Each rescale is kept only if it lowers chi2 (the model's E and peaks scatter between
+    // realizations: a step read off one realization can overshoot), and moves by at most 2x.
+    double E_model = E_mean_start_;  // the realizations' mean, the first step's best estimate
     for (int k = 0; k < 2; ++k) {
-      const double e = std::log(o_.E_target / model_E(r)), c = mean_log_peak_ratio(r.residual);
+      const double e = std::log(o_.E_target / E_model), c = mean_log_peak_ratio(r.residual);
       if (std::abs(e) < std::max(0.005, E_scatter_) && std::abs(c) < peak_tolerance()) break;
-      p.contact.E_c *= std::exp(e);
-      p = scaled_strength(p, std::exp(c));
-      r = run("fit", "E_c and strengths rescaled", p);
+      dem::Parameters q = p;
+      q.contact.E_c *= std::exp(std::clamp(e, -M_LN2, M_LN2));
+      q = scaled_strength(q, std::exp(std::clamp(c, -M_LN2, M_LN2)));
+      LoopRun t = run("fit", "E_c and strengths rescaled", q);
+      if (!(t.all.value < r.all.value)) break;
+      p = q;
+      E_model = model_E(t);
+      r = std::move(t);
     }
     o_.fitted = p;
     o_.base = r;
@@ -353,11 +363,11 @@ private:
   void trace() {
     const std::vector<double> r = residual_features(o_.base.residual);
     for (const EffectCandidate& c : effect_candidates()) {
-      const LoopRun t = run("trace", c.effect + " " + c.parameter + " " + fmt(c.probe),
-                            with_effect(o_.fitted, c, c.probe, specimen_E_));
+      Scales k;
+      const LoopRun t = at_value("trace", c, c.probe, k);
       CandidateScore sc{c.effect, c.parameter, c.probe, project(r, signature(t)), t.all.value};
       o_.ranking.push_back(sc);
-      trace_runs_.emplace_back(c.effect, t);
+      trace_runs_.emplace_back(c.effect, std::make_pair(k, t));
     }
     std::stable_sort(o_.ranking.begin(), o_.ranking.end(),
                      [](const CandidateScore& a, const CandidateScore& b) { return a.projection.explained > b.projection.explained; });
@@ -369,17 +379,40 @@ private:
     return os.str();
   }
 
-  // One value of a candidate: the envelope with the strengths re-fitted when the peaks moved by
-  // more than their noise.
-  LoopRun at_value(const EffectCandidate& c, double v, double& scale) {
+  // The base's two scales on top of the fitted base (E_c and the bond strengths c, T).
+  struct Scales {
+    double E = 1.0, strength = 1.0;
+  };
+  dem::Parameters scaled(const Scales& k) const {
+    dem::Parameters q = scaled_strength(o_.fitted, k.strength);
+    q.contact.E_c *= k.E;
+    return q;
+  }
+
+  // One value of a candidate, the base re-fitted where the effect interacts with it: an effect
+  // that softens the specimen or weakens it (microcracks, heterogeneous bonds) is compensated by
+  // E_c and the strengths in a fit of the base, so its signature is what remains after the scales
+  // are re-fitted. One rescale (when E or the peaks moved by more than their scatter), kept if it
+  // lowers chi2, as in the base fit.
+  LoopRun at_value(const std::string& stage, const EffectCandidate& c, double v, Scales& k) {
     const std::string what = c.effect + " " + c.parameter + " " + fmt(v);
-    LoopRun r = run("add", what, with_effect(scaled_strength(o_.fitted, scale), c, v, specimen_E_));
-    const double lr = mean_log_peak_ratio(r.residual);
-    if (std::abs(lr) > peak_tolerance()) {
-      scale *= std::exp(lr);
-      r = run("add", what + ", strengths x" + fmt(scale), with_effect(scaled_strength(o_.fitted, scale), c, v, specimen_E_));
-    }
-    return r;
+    LoopRun r = run(stage, what + scales_label(k), with_effect(scaled(k), c, v, specimen_E_));
+    const double e = std::log(o_.E_target / model_E(r)), lr = mean_log_peak_ratio(r.residual);
+    Scales next = k;
+    if (std::abs(e) > std::max(0.005, E_scatter_)) next.E *= std::exp(std::clamp(e, -M_LN2, M_LN2));
+    if (std::abs(lr) > peak_tolerance()) next.strength *= std::exp(std::clamp(lr, -M_LN2, M_LN2));
+    if (next.E == k.E && next.strength == k.strength) return r;
+    LoopRun t = run(stage, what + scales_label(next), with_effect(scaled(next), c, v, specimen_E_));
+    if (!(t.all.value < r.all.value)) return r;
+    k = next;
+    return t;
+  }
+
+  static std::string scales_label(const Scales& k) {
+    std::string l;
+    if (k.E != 1.0) l += ", E_c x" + fmt(k.E);
+    if (k.strength != 1.0) l += ", strengths x" + fmt(k.strength);
+    return l;
   }
 
   CandidateFit fit_candidate(const CandidateScore& sc) {
@@ -388,15 +421,16 @@ private:
     auto from_u = [&](double u) { return c.log_scale ? std::exp(u) : u; };
     const double ulo = to_u(c.lo), uhi = to_u(c.hi), min_step = 0.02 * (uhi - ulo);
     struct Tried {
-      double u, chi2, scale;
+      double u, chi2;
+      Scales scale;
       LoopRun run;
     };
     std::vector<Tried> tried;
-    if (!c.log_scale) tried.push_back({ulo, o_.base.fit.value, 1.0, o_.base});  // the effect off is the base
-    // The trace's run at the probe is a value tried too (at the base's strengths).
-    for (const auto& [effect, run] : trace_runs_)
-      if (effect == c.effect) tried.push_back({to_u(c.probe), run.fit.value, 1.0, run});
-    double scale = 1.0;
+    if (!c.log_scale) tried.push_back({ulo, o_.base.fit.value, Scales{}, o_.base});  // the effect off is the base
+    // The trace's run at the probe is a value tried too.
+    for (const auto& [effect, tr] : trace_runs_)
+      if (effect == c.effect) tried.push_back({to_u(c.probe), tr.second.fit.value, tr.first, tr.second});
+    Scales scale;
     auto try_u = [&](double u) {
       u = std::clamp(u, ulo, uhi);
       for (const Tried& t : tried)
@@ -408,7 +442,7 @@ private:
           best_d = std::abs(t.u - u);
           scale = t.scale;
         }
-      LoopRun r = at_value(c, from_u(u), scale);
+      LoopRun r = at_value("add", c, from_u(u), scale);
       tried.push_back({u, r.fit.value, scale, std::move(r)});
       return true;
     };
@@ -444,7 +478,8 @@ private:
     f.effect = c.effect;
     f.parameter = c.parameter;
     f.value = from_u(best->u);
-    f.strength_scale = best->scale;
+    f.strength_scale = best->scale.strength;
+    f.E_scale = best->scale.E;
     f.run = best->run;
     for (const Tried& t : tried) f.path.emplace_back(from_u(t.u), t.chi2);
     std::sort(f.path.begin(), f.path.end());
@@ -508,8 +543,8 @@ private:
   std::vector<std::size_t> held_;     // positions in scored_ held out from the add step's fits
   std::vector<double> pressures_;
   bool gauge_ = false, E_from_gauge_ = false;
-  double specimen_E_ = 0.0, E_scatter_ = 0.0;
-  std::vector<std::pair<std::string, LoopRun>> trace_runs_;  // (effect, its run at the probe)
+  double specimen_E_ = 0.0, E_scatter_ = 0.0, E_mean_start_ = 0.0;
+  std::vector<std::pair<std::string, std::pair<Scales, LoopRun>>> trace_runs_;  // effect: its run at the probe
   std::vector<std::vector<double>> model_var_;  // per scored test, per measured point (Pa^2)
   std::vector<double> peak_var_;                // per scored test (Pa^2)
   double run_time_ = 0.0;

@@ -9,7 +9,9 @@
 //    gauges, the ISRM average over 40-60% of the peak) and else against the curves' own modulus in
 //    the dataset's strain measure; the bond strengths c and T together by the mean ratio of
 //    measured to computed peaks (a bond fails at a force, Eqs. 4-5: scaling both strengths scales
-//    the peak). phi and K_s/K_n stay the input's: their misfit is part of the residual.
+//    the peak). phi and K_s/K_n stay the input's: their misfit is part of the residual. At most
+//    two rescales, each by at most 2x and kept only if it lowers chi2 (E and the peaks scatter
+//    between realizations: the first step uses the mean E of the four below).
 //    Before the fit, the model's own scatter at the start: three more realizations under changes
 //    of the bond strengths (x 1 +- 0.001, 1.002) that no measurement resolves; a 300-sphere
 //    specimen is chaotic (a 0.6% change moved one peak by 10%), so this scatter is part of every
@@ -17,11 +19,13 @@
 // 2. Residual: calibration/curve_residual.hpp, per test and segment, against the stated
 //    uncertainty and the model's scatter; significant when chi2 lies above its 95% point for that
 //    many segments.
-// 3. Trace: each candidate (calibration/effect_candidates.hpp) run at its probe value; its signature
-//    is what it changes per segment, and it scores by the fraction of the residual's structure it
-//    explains (calibration::project), 0 when it pushes the wrong way.
+// 3. Trace: each candidate (calibration/effect_candidates.hpp) run at its probe value with the
+//    base's two scales re-fitted (an effect that softens or weakens the specimen is partly
+//    absorbed by E_c and the strengths in any fit of the base: its signature is what is left); its
+//    signature is what it changes per segment, and it scores by the fraction of the residual's
+//    structure it explains (calibration::project), 0 when it pushes the wrong way.
 // 4. Add: the best `candidates_to_fit` fitted one at a time (a 1-D search on the fit tests, the
-//    strengths re-fitted at each value where the peaks move by more than their noise); judged by
+//    scales re-fitted at each value as in the trace); judged by
 //    the Bayesian information criterion over segments, chi2 + k ln n (the segment is the
 //    observation: residuals along a curve are correlated), and by the held-out tests (every second
 //    confinement, never used to choose the value). A candidate is attributed only when it lowers
@@ -88,6 +92,7 @@ struct CandidateFit {
   double value = 0.0;
   double sigma = NAN;                // 1-sd of the value from the chi2 curvature (NaN: not bounded)
   double strength_scale = 1.0;       // of c and T at the value, relative to the base fit
+  double E_scale = 1.0;              // of E_c at the value, relative to the base fit
   LoopRun run;                       // at the fitted value
   double bic = 0.0, delta_bic = 0.0; // delta against the base model (negative: better)
   bool held_out_better = false;
