@@ -29,12 +29,19 @@ for c in "${cases[@]}"; do
   id=$(printf "case%02d" $n)
   planted=${c%%|*}
   args=${c#*|}
-  [ -f "$out/data/$id/dataset.yaml" ] || "$bin/make-dataset" --quick --out "$out/data/$id" --key "$out/keys/$id.json" $args \
-    > "$out/keys/$id.log" 2>&1
+  # A case that fails is reported as failed with its log's last line; the others still run.
+  if ! { [ -f "$out/data/$id/dataset.yaml" ] || "$bin/make-dataset" --quick --out "$out/data/$id" --key "$out/keys/$id.json" \
+           $args > "$out/keys/$id.log" 2>&1; }; then
+    echo "| $id | $planted $args | make-dataset failed: $(tail -1 "$out/keys/$id.log") | | | | | |" >> "$out/summary.md"
+    continue
+  fi
   resume=""
   [ -f "$out/loops/$id/history.jsonl" ] && resume="--resume"
-  [ -f "$out/loops/$id/report.json" ] || "$bin/verify" --suite measured --quick --data "$out/data/$id" --out "$out/loops/$id" \
-    $resume > "$out/loops/$id.log" 2>&1
+  if ! { [ -f "$out/loops/$id/report.json" ] || "$bin/verify" --suite measured --quick --data "$out/data/$id" \
+           --out "$out/loops/$id" $resume > "$out/loops/$id.log" 2>&1; }; then
+    echo "| $id | $planted $args | loop failed: $(tail -1 "$out/loops/$id.log") | | | | | |" >> "$out/summary.md"
+    continue
+  fi
   python3 - "$out/loops/$id/report.json" "$id" "$planted $args" >> "$out/summary.md" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))

@@ -1,10 +1,11 @@
 # make-dataset and `verify --suite measured` from the command line (issue 13; the loop's decisions
 # are tested in tests/test_measured_loop_run.cpp): a dataset made with an effect names nothing of
 # what made it (the key goes to its own file), and the loop on a dataset without an effect writes
-# its report and says "nothing_added".
+# its report and says "nothing_added" (one unconfined test each: this checks the programs, the
+# loop's decisions on three confinements are the gtests').
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
-execute_process(COMMAND ${MAKE_DATASET} --quick --out ${OUT}/blind --key ${OUT}/blind_key.json
+execute_process(COMMAND ${MAKE_DATASET} --quick --pressures-MPa 0 --out ${OUT}/blind --key ${OUT}/blind_key.json
                         --effect microcracks=0.3 --set effects.bond_strength.lognormal_cv=0.2
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
@@ -27,7 +28,7 @@ if(NOT fraction EQUAL 0.3 OR NOT cv EQUAL 0.2)
   message(FATAL_ERROR "the key lacks what made the dataset: ${key}")
 endif()
 
-execute_process(COMMAND ${MAKE_DATASET} --quick --out ${OUT}/plain --key ${OUT}/plain_key.json
+execute_process(COMMAND ${MAKE_DATASET} --quick --pressures-MPa 0 --out ${OUT}/plain --key ${OUT}/plain_key.json
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "make-dataset failed (${rc}): ${err}")

@@ -67,8 +67,10 @@ Dataset synthetic_dataset(const std::string& name, const dem::Parameters& p, con
     }
     t.peak_sigma_1 = *std::max_element(t.sigma_1.begin(), t.sigma_1.end());
     if (e.confining_pressure == 0.0) {
+      // A gauge nu outside (-1, 0.5) is no elastic constant (the window is already dilatant, or
+      // uneven ends load the gauge's spheres unevenly): a laboratory would not report it.
       d.laboratory.E = e.E_gauge;
-      d.laboratory.nu = e.nu_gauge;
+      if (e.nu_gauge > -1.0 && e.nu_gauge < 0.5) d.laboratory.nu = e.nu_gauge;
     }
     d.tests.push_back(std::move(t));
   }
