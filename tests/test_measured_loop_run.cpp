@@ -3,7 +3,6 @@
 // writes), the loop run on it with exactly the settings of `verify --suite measured --quick`. The
 // planted values differ from the loop's probe values (calibration/effect_candidates.cpp).
 // scripts/blind-study.sh runs every effect of the catalogue and two distortions outside it.
-#include "calibration/deformability.hpp"
 #include "calibration/effect_candidates.hpp"
 #include "calibration/measured_loop.hpp"
 #include "calibration/strength_calibration.hpp"
@@ -26,7 +25,7 @@ struct Blind {
   Dataset make(const std::string& effect, double value, const SyntheticOptions& o = {}) const {
     dem::Parameters p = settings.base;
     if (!effect.empty()) {
-      const double E = elastic_sweep(packing, p, {{p.contact.E_c, p.contact.ks_kn}}, 1).front().E;
+      const double E = compliance_reference_E(packing, p, 1);
       p = with_effect(p, effect_candidate(effect), value, E);
     }
     return synthetic_dataset("case", p, packing, o, settings.jobs);

@@ -17,7 +17,6 @@
 // laboratory: E and nu from the unconfined test's internal gauges (ISRM average, 40-60% of peak),
 // when the pressures include 0.
 #include "calibration/dataset.hpp"
-#include "calibration/deformability.hpp"
 #include "calibration/effect_candidates.hpp"
 #include "calibration/envelope.hpp"
 #include "calibration/measured_loop.hpp"
@@ -108,8 +107,7 @@ int main(int argc, char** argv) {
     const dem::Particles packing = dem::make_specimen(p);
     nlohmann::json key_json = {{"effects", nlohmann::json::object()}, {"overrides", overrides}};
     if (!planted.empty()) {
-      // The compliance ratio is against the base specimen's stiffness (the elastic probe's E).
-      const double E = calibration::elastic_sweep(packing, p, {{p.contact.E_c, p.contact.ks_kn}}, jobs).front().E;
+      const double E = calibration::compliance_reference_E(packing, p, jobs);  // what the compliance ratio is against
       key_json["specimen_E_Pa"] = E;
       for (const auto& [c, v] : planted) {
         p = calibration::with_effect(p, *c, v, E);

@@ -1,5 +1,6 @@
 #include "calibration/effect_candidates.hpp"
 
+#include "calibration/deformability.hpp"
 #include "dem/effects.hpp"
 #include "dem/input.hpp"
 
@@ -49,6 +50,10 @@ void set_key(dem::Parameters& p, const std::string& effect, const std::string& k
   throw std::logic_error("effect_candidates: the catalogue has no key effects." + effect + "." + key);
 }
 }  // namespace
+
+double compliance_reference_E(const dem::Particles& packing, const dem::Parameters& p, int jobs) {
+  return elastic_sweep(packing, p, {{p.contact.E_c, p.contact.ks_kn}}, jobs).front().E;
+}
 
 dem::Parameters with_effect(const dem::Parameters& base, const EffectCandidate& c, double v, double specimen_E) {
   dem::Parameters p = base;

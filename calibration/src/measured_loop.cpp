@@ -1,6 +1,5 @@
 #include "calibration/measured_loop.hpp"
 
-#include "calibration/deformability.hpp"
 #include "calibration/effect_candidates.hpp"
 #include "calibration/parameter_set.hpp"
 #include "calibration/strength_calibration.hpp"
@@ -346,7 +345,7 @@ private:
     }
     o_.fitted = p;
     o_.base = r;
-    specimen_E_ = elastic_sweep(packing_, p, {{p.contact.E_c, p.contact.ks_kn}}, 1).front().E;
+    specimen_E_ = compliance_reference_E(packing_, p, 1);
   }
 
   // The signature of a run against the base: per segment, what it changes over the segment's sd.

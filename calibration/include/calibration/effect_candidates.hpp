@@ -5,6 +5,7 @@
 #pragma once
 
 #include "dem/parameters.hpp"
+#include "dem/particles.hpp"
 
 #include <string>
 #include <vector>
@@ -23,6 +24,10 @@ struct EffectCandidate {
 // The catalogue's effects as loop candidates, in catalogue order.
 const std::vector<EffectCandidate>& effect_candidates();
 const EffectCandidate& effect_candidate(const std::string& effect);  // throws InputError if unknown
+
+// The specimen's E that the compliance ratio is against: the elastic probe's (platen measure) with
+// `p`'s E_c and K_s/K_n on `packing` (a pure function: `jobs` changes nothing but the time).
+double compliance_reference_E(const dem::Particles& packing, const dem::Parameters& p, int jobs);
 
 // `base` with the candidate's effect at `value` (the other effects as in base). The machine
 // compliance's ratio is k_specimen / k_machine with k_specimen = E A / H (E: `specimen_E`, Pa).
