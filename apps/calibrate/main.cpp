@@ -14,8 +14,9 @@
 // the history is the same whatever K.
 #include "calibration/dataset.hpp"
 #include "calibration/deformability.hpp"
-#include "calibration/parameter_set.hpp"
 #include "calibration/history.hpp"
+#include "calibration/job_pool.hpp"
+#include "calibration/parameter_set.hpp"
 #include "calibration/report.hpp"
 #include "calibration/strength_calibration.hpp"
 #include "dem/input.hpp"
@@ -34,7 +35,6 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
-#include <thread>
 
 namespace fs = std::filesystem;
 using calibration::Evaluation;
@@ -215,7 +215,7 @@ int run(int argc, char** argv, const MpiSession& mpi) {
                                 [&](std::vector<nlohmann::json>& results, const std::string& error) {
                                   exchange_results(results, error, mpi.rank, mpi.size);
                                 }};
-    if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    jobs = calibration::jobs_or_cores(jobs);
     if (!make_target.empty()) {
       std::vector<double> pressures;
       for (double p : target_pressures) {
@@ -231,8 +231,32 @@ int run(int argc, char** argv, const MpiSession& mpi) {
       lab.E = elastic.E;
       lab.nu = elastic.nu;
       lab.direct_tension = calibration::tensile_strength(base, packing, dem::TestKind::tension);
-      if (root) calibration::write_dataset(make_target, "synthetic_" + fs::path(make_target).filename().string(), base, points,
-                                 calibration::packing_fingerprint(packing), lab);
+      calibration::Dataset target;
+      target.name = "synthetic_" + fs::path(make_target).filename().string();
+      target.rock = "model";
+      target.laboratory = lab;
+      target.strain_measure = calibration::StrainMeasure::platen;
+      for (const calibration::EnvelopePoint& e : points) {
+        calibration::MeasuredTest t;
+        t.confining_pressure = e.confining_pressure;
+        t.type = e.confining_pressure > 0.0 ? dem::TestKind::triaxial : dem::TestKind::uniaxial;
+        for (const auto& [strain, stress] : e.curve) {
+          t.axial_strain.push_back(strain);
+          t.sigma_1.push_back(stress);
+        }
+        target.tests.push_back(std::move(t));
+      }
+      std::ostringstream known;
+      known.precision(17);
+      known << "known: {c_MPa: " << base.contact.cohesion * 1e-6 << ", phi_deg: " << base.contact.friction_angle * 180.0 / M_PI
+            << ", T_MPa: " << base.contact.tensile_strength * 1e-6 << ", E_c_GPa: " << base.contact.E_c * 1e-9
+            << ", ks_kn: " << base.contact.ks_kn << "}\n";
+      if (root)
+        calibration::write_dataset(make_target, target,
+                                   "computed by calibrate --make-target on the packing " + calibration::packing_fingerprint(packing),
+                                   "A target the model made itself (calibrate --make-target): its answers are known.\n"
+                                   "laboratory: E, nu from the elastic probe (verify's Liao measure); direct tension: the peak of a tension test",
+                                   known.str());
       if (root) std::cout << "wrote " << (fs::path(make_target) / "dataset.yaml").string() << " (" << points.size()
                 << " tests at " << describe({base.contact.cohesion, base.contact.friction_angle, base.contact.tensile_strength})
                 << ")\n";

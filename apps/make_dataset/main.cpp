@@ -19,6 +19,7 @@
 #include "calibration/dataset.hpp"
 #include "calibration/effect_candidates.hpp"
 #include "calibration/envelope.hpp"
+#include "calibration/job_pool.hpp"
 #include "calibration/measured_loop.hpp"
 #include "calibration/strength_calibration.hpp"
 #include "calibration/synthetic_dataset.hpp"
@@ -34,7 +35,6 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
-#include <thread>
 
 namespace fs = std::filesystem;
 
@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
     }
     overrides = calibration::loop_overrides(quick, overrides);  // the loop's own test settings
     dem::Parameters p = dem::read_parameters("", overrides);
-    if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    jobs = calibration::jobs_or_cores(jobs);
     // Every --effect checked before anything runs: (candidate, value).
     std::vector<std::pair<const calibration::EffectCandidate*, double>> planted;
     for (const std::string& e : effects) {

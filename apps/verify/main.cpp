@@ -15,6 +15,7 @@
 
 #include "calibration/dataset.hpp"
 #include "calibration/history.hpp"
+#include "calibration/job_pool.hpp"
 #include "calibration/measured_loop.hpp"
 #include "calibration/strength_calibration.hpp"
 #include "coupling/fem_platen.hpp"
@@ -27,7 +28,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
-#include <thread>
 #include <set>
 #include <sstream>
 
@@ -39,7 +39,7 @@ int run_measured(const std::string& data_dir, const std::string& out, bool quick
   if (data_dir.empty()) throw dem::InputError("--suite measured needs --data DATASET");
   const calibration::Dataset data = calibration::read_dataset(data_dir);
   const calibration::LoopSettings s = calibration::loop_settings(
-      quick, overrides, jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+      quick, overrides, calibration::jobs_or_cores(jobs));
   const dem::Particles packing = dem::make_specimen(s.base);
   fs::create_directories(out);
   calibration::History history(fs::path(out) / "history.jsonl",

@@ -202,13 +202,13 @@ Dataset read_dataset(const std::string& path_in) {
 }
 
 namespace {
-// The `laboratory:` line of a dataset ("" when no value is given), `precision` significant digits.
-std::string laboratory_yaml(const LaboratoryValues& lab, int precision) {
+// The `laboratory:` line of a dataset ("" when no value is given), to 10 significant digits.
+std::string laboratory_yaml(const LaboratoryValues& lab) {
   std::vector<std::string> values;
   auto put = [&](const char* key, double v) {
     if (!std::isfinite(v)) return;
     std::ostringstream os;
-    os.precision(precision);
+    os.precision(10);
     os << key << ": " << v;
     values.push_back(os.str());
   };
@@ -223,34 +223,8 @@ std::string laboratory_yaml(const LaboratoryValues& lab, int precision) {
 }
 }  // namespace
 
-void write_dataset(const std::string& dir_in, const std::string& name, const dem::Parameters& p,
-                   const std::vector<EnvelopePoint>& points, const std::string& packing,
-                   const LaboratoryValues& laboratory) {
-  const fs::path dir(dir_in);
-  fs::create_directories(dir);
-  std::ofstream y(dir / "dataset.yaml");
-  y.precision(17);
-  y << "# A target the model made itself (calibrate --make-target): its answers are known.\n"
-    << "name: " << name << "\nrock: model\n"
-    << "source: computed with c " << p.contact.cohesion * 1e-6 << " MPa, phi " << p.contact.friction_angle * 180.0 / M_PI
-    << " deg, T " << p.contact.tensile_strength * 1e-6 << " MPa on the packing " << packing << "\n"
-    << "known: {c_MPa: " << p.contact.cohesion * 1e-6 << ", phi_deg: " << p.contact.friction_angle * 180.0 / M_PI
-    << ", T_MPa: " << p.contact.tensile_strength * 1e-6 << ", E_c_GPa: " << p.contact.E_c * 1e-9
-    << ", ks_kn: " << p.contact.ks_kn << "}\n";
-  if (const std::string lab = laboratory_yaml(laboratory, 17); !lab.empty())
-    y << "# E, nu: the elastic probe (verify's Liao measure); direct tension: the peak of a tension test\n" << lab;
-  y << "stress_measure: sigma_1\ntests:\n";
-  for (const EnvelopePoint& e : points) {
-    const std::string file = "p" + std::to_string(static_cast<int>(std::lround(e.confining_pressure * 1e-6))) + ".csv";
-    std::ofstream c(dir / file);
-    c.precision(10);
-    c << "# computed; confining pressure " << e.confining_pressure * 1e-6 << " MPa\naxial_strain,axial_stress_MPa\n";
-    for (const auto& [strain, stress] : e.curve) c << strain << "," << stress * 1e-6 << "\n";
-    y << "  - {confining_MPa: " << e.confining_pressure * 1e-6 << ", file: " << file << ", use: envelope}\n";
-  }
-}
-
-void write_dataset(const std::string& dir_in, const Dataset& d, const std::string& source, const std::string& comment) {
+void write_dataset(const std::string& dir_in, const Dataset& d, const std::string& source, const std::string& comment,
+                   const std::string& extra_yaml) {
   const fs::path dir(dir_in);
   fs::create_directories(dir);
   std::ostringstream y;
@@ -263,7 +237,7 @@ void write_dataset(const std::string& dir_in, const Dataset& d, const std::strin
     y << "uncertainty: {stress_MPa: " << d.uncertainty.stress * 1e-6 << ", strain: " << d.uncertainty.strain << "}\n";
   if (std::isfinite(d.specimen_diameter) && std::isfinite(d.specimen_height))
     y << "specimen: {diameter_mm: " << d.specimen_diameter * 1e3 << ", height_mm: " << d.specimen_height * 1e3 << "}\n";
-  y << laboratory_yaml(d.laboratory, 10);
+  y << laboratory_yaml(d.laboratory) << extra_yaml;
   y << "tests:\n";
   for (const MeasuredTest& t : d.tests) {
     y << "  - {confining_MPa: " << t.confining_pressure * 1e-6

@@ -8,6 +8,10 @@
 
 namespace calibration {
 
+int jobs_or_cores(int requested) {
+  return requested > 0 ? requested : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 std::exception_ptr run_owned_jobs(std::size_t n, int jobs, const JobRanks& ranks,
                                   const std::function<void(std::size_t)>& run_one) {
   std::vector<std::size_t> mine;

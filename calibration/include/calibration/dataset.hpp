@@ -63,15 +63,10 @@ struct Dataset {
 Dataset read_dataset(const std::string& path);
 
 // Writes `d` as DIR/dataset.yaml plus one CSV per test with a curve (p<MPa>.csv; lateral_strain
-// when the test has it), stress_measure sigma_1, `comment` as the yaml's opening comment. What
+// when the test has it), stress_measure sigma_1, `comment` as the yaml's opening comment and
+// `extra_yaml` (whole lines of keys read_dataset accepts, e.g. `known:`) before the tests. What
 // read_dataset reads back (to the printed precision, 10 digits).
-void write_dataset(const std::string& dir, const Dataset& d, const std::string& source, const std::string& comment);
-
-// Writes a dataset of computed tests (stress_measure sigma_1) into `dir`: a target with known
-// parameters (recorded in dataset.yaml) for checking that a calibration recovers them.
-struct EnvelopePoint;
-void write_dataset(const std::string& dir, const std::string& name, const dem::Parameters& p,
-                   const std::vector<EnvelopePoint>& points, const std::string& packing,
-                   const LaboratoryValues& laboratory = {});
+void write_dataset(const std::string& dir, const Dataset& d, const std::string& source, const std::string& comment,
+                   const std::string& extra_yaml = "");
 
 }  // namespace calibration

@@ -30,6 +30,9 @@ struct JobRanks {
 std::exception_ptr run_owned_jobs(std::size_t n, int jobs, const JobRanks& ranks,
                                   const std::function<void(std::size_t)>& run_one);
 
+// The jobs at once a command runs: `requested` when positive (--jobs), else one per core.
+int jobs_or_cores(int requested);
+
 // The message of a failure ("" for none).
 std::string failure_message(const std::exception_ptr& error);
 
