@@ -8,6 +8,7 @@ add_library(calibration
   src/envelope.cpp
   src/loop_report.cpp
   src/measured_loop.cpp
+  src/model_scatter.cpp
   src/gp_optimizer.cpp
   src/history.cpp
   src/job_pool.cpp

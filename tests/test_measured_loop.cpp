@@ -1,9 +1,10 @@
 // The measured-data loop's pieces that need no simulation (issue 13): the residual's segments,
 // its errors in both coordinates, chi-square and its 95% point, the projection that ranks the
-// candidates, the candidates' keys in the catalogue, and the dataset format's new fields.
+// candidates, the model's pooled scatter, the candidates' keys in the catalogue, and the dataset format's new fields.
 #include "calibration/curve_residual.hpp"
 #include "calibration/dataset.hpp"
 #include "calibration/effect_candidates.hpp"
+#include "calibration/model_scatter.hpp"
 #include "dem/effects.hpp"
 #include "dem/input.hpp"
 
@@ -99,6 +100,46 @@ TEST(CurveResidual, SampledCurveIsLinearBetweenRowsAndNanOutside) {
   EXPECT_TRUE(std::isnan(v[3]));
 }
 
+// Realizations whose deviator is the measured one times (1 + eps_r): their relative variance is
+// var(eps) at every point and at the peak. Two tests with eps of sd s and 2s on the same deviators
+// pool to (s^2 + 4 s^2) / 2, and each point's variance is twice that times its deviator squared.
+TEST(ModelScatter, PoolsTheRelativeVarianceOverTestsAndCountsBothSpecimens) {
+  const std::vector<double> p{0.0, 10e6};
+  // 99 intervals: no point on a segment's boundary, where rounding would choose its segment.
+  const std::vector<Curve> measured{linear_curve(50e9, 200e6, p[0], 99), linear_curve(50e9, 200e6, p[1], 99)};
+  const std::vector<double> eps{0.01, -0.01, 0.02, -0.02};
+  const double var_eps = (2 * 1e-4 + 2 * 4e-4) / 3.0;  // sample variance of eps (its mean is 0)
+  std::vector<std::vector<Curve>> realizations;
+  for (double e : eps) {
+    std::vector<Curve> r;
+    for (std::size_t k = 0; k < 2; ++k) {
+      Curve c = measured[k];
+      for (double& s : c.sigma_1) s = p[k] + (1.0 + (k + 1) * e) * (s - p[k]);
+      r.push_back(c);
+    }
+    realizations.push_back(r);
+  }
+  const ModelScatter m = pooled_model_scatter(measured, p, realizations);
+  const double pooled = (var_eps + 4.0 * var_eps) / 2.0;
+  EXPECT_EQ(m.realizations, 4);
+  for (double r : m.relative_variance) EXPECT_NEAR(r, pooled, 1e-9 * pooled);  // every segment and the peak
+  for (std::size_t k = 0; k < 2; ++k) {
+    ASSERT_EQ(m.point_variance[k].size(), measured[k].strain.size());
+    const std::size_t i = 60;  // q = 0.61 q_peak, the linear segment
+    const double q = measured[k].sigma_1[i] - p[k];
+    EXPECT_NEAR(m.point_variance[k][i], 2.0 * pooled * q * q, 1e-9 * pooled * q * q);
+    EXPECT_NEAR(m.peak_variance[k], 2.0 * pooled * 200e6 * 200e6, 1e-6 * pooled * 200e6 * 200e6);
+  }
+  EXPECT_NEAR(pooled_model_scatter(measured, p, realizations, 1.0).peak_variance[0], pooled * 200e6 * 200e6,
+              1e-6 * pooled * 200e6 * 200e6);
+  const SampleMoments e = sample_moments({1.0, NAN, 3.0});  // a run without a modulus is skipped
+  EXPECT_DOUBLE_EQ(e.mean, 2.0);
+  EXPECT_DOUBLE_EQ(e.variance, 2.0);
+  EXPECT_TRUE(std::isnan(sample_moments({1.0, NAN}).variance));
+  EXPECT_THROW(pooled_model_scatter(measured, p, {realizations[0]}), std::invalid_argument);
+  EXPECT_THROW(pooled_model_scatter(measured, {0.0}, realizations), std::invalid_argument);
+}
+
 TEST(ChiSquare, NinetyFivePercentPointMatchesTheTable) {
   // Tables: 3.841 (1), 18.307 (10), 43.773 (30); Wilson-Hilferty is within 2.5% at n = 1.
   EXPECT_NEAR(chi_square_95(1), 3.841, 0.025 * 3.841);
@@ -135,7 +176,9 @@ TEST(EffectCandidates, EachSwitchesOnItsEffectAtItsProbeAndNoneAtItsLowerBound) 
       continue;
     }
     EXPECT_NE(std::find(active.begin(), active.end(), c.effect), active.end()) << c.effect;
-    if (!c.log_scale) EXPECT_TRUE(dem::active_effects(with_effect(base, c, c.lo, 80e9)).empty()) << c.effect;
+    if (!c.log_scale) {
+      EXPECT_TRUE(dem::active_effects(with_effect(base, c, c.lo, 80e9)).empty()) << c.effect;
+    }
   }
   // The compliance ratio is k_specimen / k_machine with k_specimen = E A / H.
   const dem::Parameters k = with_effect(base, effect_candidate("machine_compliance"), 0.5, 80e9);

@@ -71,9 +71,7 @@ CurveResidual curve_residual(const Curve& measured, const Curve& computed, doubl
                                                                                                       : errors.model_variance[i];
     const double var = u_stress * u_stress + slope * slope * u_strain * u_strain + model_var;
     const double q = measured.sigma_1[i] - p;
-    const CurveSegment seg = q < toe_end_fraction * q_peak    ? CurveSegment::toe
-                             : q < linear_end_fraction * q_peak ? CurveSegment::linear
-                                                                : CurveSegment::pre_peak;
+    const CurveSegment seg = segment_of(q, q_peak);
     const double d = measured.sigma_1[i] - s;
     const auto k = static_cast<std::size_t>(seg);
     ++r.segment[k].points;

@@ -1,6 +1,7 @@
 // The measured-data loop's report: report.json (every number), report.md (the tables) and
 // report.html (the tables and SVG plots: curves before and after over the data, residuals).
 #include "calibration/measured_loop.hpp"
+#include "calibration/model_scatter.hpp"
 
 #include "dem/run_summary.hpp"
 #include "verification/svg_plot.hpp"
@@ -53,9 +54,13 @@ double rms_percent(const LoopRun& r) {
 }
 
 const CandidateFit* chosen_fit(const LoopOutcome& o) {
-  for (const CandidateFit& f : o.fits)
+  // The attributed one, else the fit that left the least chi2 (the best partial candidate).
+  const CandidateFit* best = nullptr;
+  for (const CandidateFit& f : o.fits) {
     if (f.effect == o.effect) return &f;
-  return o.fits.empty() ? nullptr : &o.fits.front();
+    if (!best || f.run.all.value < best->run.all.value) best = &f;
+  }
+  return best;
 }
 
 }  // namespace
@@ -71,6 +76,7 @@ json to_json(const LoopOutcome& o) {
     for (const auto& [v, c] : f.path) path.push_back({v, c});
     fits.push_back({{"effect", f.effect}, {"parameter", f.parameter}, {"value", f.value}, {"sigma", or_null(f.sigma)},
                     {"strength_scale", f.strength_scale}, {"E_c_scale", f.E_scale}, {"bic", f.bic}, {"delta_bic", f.delta_bic},
+                    {"null_chi2", f.null_chi2}, {"null_held_out_chi2", f.null_held_out_chi2},
                     {"held_out_better", f.held_out_better}, {"within_noise", f.within_noise}, {"accepted", f.accepted},
                     {"path_value_chi2_fit_tests", path}, {"run", run_json(f.run)}, {"rms_percent", rms_percent(f.run)}});
   }
@@ -94,6 +100,14 @@ json to_json(const LoopOutcome& o) {
                                 for (double v : o.scatter_peak_sd) a.push_back(v * 1e-6);
                                 return a;
                               }()},
+                              {"relative_sd_by_segment", [&] {
+                                json a = json::object();
+                                for (std::size_t g = 0; g < o.scatter_relative_sd.size(); ++g)
+                                  a[segment_name(scored_segments[g])] = o.scatter_relative_sd[g];
+                                return a;
+                              }()},
+                              {"specimens_in_variance", specimens_in_residual},
+                              {"base_realization_chi2", o.base_realization_chi2},
                               {"E_sd_relative", o.scatter_E_relative}}},
           {"base", run_json(o.base)},
           {"chi2_95_base", o.chi2_95},
@@ -132,10 +146,14 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
      << f4(o.fitted.contact.E_c * 1e-9) << " GPa; bond strengths c " << f4(o.fitted.contact.cohesion * 1e-6) << " MPa, T "
      << f4(o.fitted.contact.tensile_strength * 1e-6) << " MPa (scaled together to the peaks); phi "
      << f4(o.fitted.contact.friction_angle * 180.0 / M_PI) << " deg and K_s/K_n " << f4(o.fitted.contact.ks_kn)
-     << " as the input's.\n\nThe model's own scatter at the start (four realizations under bond-strength changes of 0.1-0.2%): "
-     << "peak sd";
+     << " as the input's.\n\nThe model's own scatter at the start (four realizations under bond-strength changes of 0.1-0.2%, "
+     << "pooled over the tests): sd relative to the deviator";
+  for (std::size_t g = 0; g < o.scatter_relative_sd.size(); ++g)
+    md << (g ? ", " : " ") << segment_name(scored_segments[g]) << " " << f4(100.0 * o.scatter_relative_sd[g]) << "%";
+  md << "; peak sd";
   for (double v : o.scatter_peak_sd) md << " " << f4(v * 1e-6);
-  md << " MPa (by confinement), E sd " << f4(100.0 * o.scatter_E_relative) << "%.\n\n";
+  md << " MPa (by confinement), E sd " << f4(100.0 * o.scatter_E_relative)
+     << "%. A point's variance counts it twice (the measured specimen and the computed one).\n\n";
   md << "## 2. Residual of the base model (measured - computed sigma_1)\n\n"
      << "| p (MPa) | toe mean / rms (MPa) | linear | pre-peak | peak (MPa) | chi2 |\n|---|---|---|---|---|---|\n";
   for (const CurveResidual& r : o.base.residual) {
@@ -160,11 +178,15 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
     for (std::size_t k = 0; k < o.held_out.size(); ++k)
       md << (k ? ", " : "") << "p " << f4(data.tests[o.held_out[k]].confining_pressure * 1e-6) << " MPa";
     md << (o.held_out.empty() ? "none (fewer than 3 tests)" : "") << ")\n\n"
-       << "| effect | value | sd | E_c x, strengths x | chi2 all (before " << f4(o.base.all.value) << ") | chi2 held out (before "
-       << f4(o.base.held_out.value) << ") | delta BIC | within noise | accepted |\n|---|---|---|---|---|---|---|---|---|\n";
+       << "The null each candidate is judged against: the lowest chi2 of the base's realizations at the fitted base (";
+    for (std::size_t k = 0; k < o.base_realization_chi2.size(); ++k) md << (k ? ", " : "") << f4(o.base_realization_chi2[k]);
+    md << ") and of the base at the candidate's scales.\n\n"
+       << "| effect | value | sd | E_c x, strengths x | chi2 all (base " << f4(o.base.all.value) << ") | null chi2 all | chi2 held out (base "
+       << f4(o.base.held_out.value) << ") | null held out | delta BIC | within noise | accepted |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const CandidateFit& f : o.fits)
       md << "| " << f.effect << " | " << f4(f.value) << " | " << (std::isfinite(f.sigma) ? f4(f.sigma) : "-") << " | "
-         << f4(f.E_scale) << ", " << f4(f.strength_scale) << " | " << f4(f.run.all.value) << " | " << f4(f.run.held_out.value) << " | " << f4(f.delta_bic)
+         << f4(f.E_scale) << ", " << f4(f.strength_scale) << " | " << f4(f.run.all.value) << " | " << f4(f.null_chi2) << " | "
+         << f4(f.run.held_out.value) << " | " << f4(f.null_held_out_chi2) << " | " << f4(f.delta_bic)
          << " | " << (f.within_noise ? "yes" : "no") << " | " << (f.accepted ? "yes" : "no") << " |\n";
   }
   md << "\n## Error before and after (rms of the pre-peak residual over the measured peak)\n\nbefore "

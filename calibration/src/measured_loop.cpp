@@ -1,6 +1,7 @@
 #include "calibration/measured_loop.hpp"
 
 #include "calibration/effect_candidates.hpp"
+#include "calibration/model_scatter.hpp"
 #include "calibration/parameter_set.hpp"
 #include "calibration/strength_calibration.hpp"
 #include "dem/input.hpp"
@@ -188,10 +189,11 @@ public:
   }
 
 private:
-  // Planned runs for the ETA: fit 3, trace one per candidate, add ~1.5 per fit evaluation.
+  // Planned runs for the ETA: fit up to 9 (start, scatter, two rescales, scatter at the fitted
+  // base), trace up to two per candidate, add ~1.5 per fit evaluation and the base at its scales.
   int planned() const {
-    return 6 + 2 * static_cast<int>(effect_candidates().size()) +
-           s_.candidates_to_fit * (s_.fit_evaluations * 3 / 2 + 1);
+    return 9 + 2 * static_cast<int>(effect_candidates().size()) +
+           s_.candidates_to_fit * (s_.fit_evaluations * 3 / 2 + 2);
   }
 
   LoopRun run(const std::string& stage, const std::string& label, const dem::Parameters& p) {
@@ -257,53 +259,42 @@ private:
     return std::sqrt(var / n) / (mean_peak / n) / std::sqrt(n);
   }
 
-  // The model's own scatter at p: realizations under changes of the bond strengths no
-  // measurement resolves (x 1 +- 1e-3, 1 + 2e-3), with `start` the fourth. Per test, the sample
-  // variance of sigma_1 at each measured point and of the peak; and of E.
+  // The model's own scatter at the start: realizations under changes of the bond strengths no
+  // measurement resolves (x 1 +- 1e-3, 1 + 2e-3), with `start` the fourth; pooled over tests and
+  // points per segment and counted for both specimens, measured and computed
+  // (calibration/model_scatter.hpp). And the sample scatter of E.
   void measure_scatter(const dem::Parameters& p, LoopRun& start) {
     std::vector<LoopRun> runs{start};
     for (double f : {1.001, 0.999, 1.002})
       runs.push_back(run("fit", "scatter: strengths x" + fmt(f), scaled_strength(p, f)));
-    auto variance = [](const std::vector<double>& v) {
-      double m = 0.0, q = 0.0;
-      int n = 0;
-      for (double x : v)
-        if (std::isfinite(x)) {
-          m += x;
-          ++n;
-        }
-      if (n < 2) return static_cast<double>(NAN);
-      m /= n;
-      for (double x : v)
-        if (std::isfinite(x)) q += (x - m) * (x - m);
-      return q / (n - 1);
-    };
-    model_var_.assign(scored_.size(), {});
-    peak_var_.assign(scored_.size(), 0.0);
-    o_.scatter_peak_sd.clear();
-    for (std::size_t k = 0; k < scored_.size(); ++k) {
-      const MeasuredTest& t = d_.tests[scored_[k]];
-      std::vector<std::vector<double>> sampled;
-      std::vector<double> peaks;
-      for (const LoopRun& r : runs) {
-        sampled.push_back(sample_curve(model_curve(r.points[k], gauge_), t.axial_strain));
-        peaks.push_back(r.points[k].peak_sigma_1);
-      }
-      for (std::size_t i = 0; i < t.axial_strain.size(); ++i) {
-        std::vector<double> at;
-        for (const auto& v : sampled) at.push_back(v[i]);
-        model_var_[k].push_back(variance(at));
-      }
-      peak_var_[k] = variance(peaks);
-      o_.scatter_peak_sd.push_back(std::sqrt(peak_var_[k]));
+    std::vector<Curve> measured;
+    for (std::size_t i : scored_) measured.push_back({d_.tests[i].axial_strain, d_.tests[i].sigma_1});
+    std::vector<std::vector<Curve>> realizations;
+    for (const LoopRun& r : runs) {
+      realizations.emplace_back();
+      for (const EnvelopePoint& e : r.points) realizations.back().push_back(model_curve(e, gauge_));
     }
+    const ModelScatter m = pooled_model_scatter(measured, pressures_, realizations, specimens_in_residual);
+    model_var_ = m.point_variance;
+    peak_var_ = m.peak_variance;
+    o_.scatter_relative_sd.clear();
+    for (double v : m.relative_variance) o_.scatter_relative_sd.push_back(std::sqrt(v));
+    o_.scatter_peak_sd.clear();
+    for (double v : peak_var_) o_.scatter_peak_sd.push_back(std::sqrt(v / specimens_in_residual));
     std::vector<double> E;
     for (const LoopRun& r : runs) E.push_back(model_E(r));
-    E_mean_start_ = 0.0;
-    for (double x : E) E_mean_start_ += x / static_cast<double>(E.size());
-    E_scatter_ = std::sqrt(variance(E)) / E_mean_start_;
+    const SampleMoments e = sample_moments(E);
+    E_mean_start_ = e.mean;
+    E_scatter_ = std::sqrt(e.variance) / e.mean;
     o_.scatter_E_relative = E_scatter_;
     score(start);
+    realizations_.clear();
+    o_.base_realization_chi2.clear();
+    for (LoopRun& r : runs) {
+      score(r);
+      o_.base_realization_chi2.push_back(r.all.value);
+      realizations_.push_back(r);
+    }
   }
 
   double model_E(const LoopRun& r) const {
@@ -343,6 +334,7 @@ private:
       E_model = model_E(t);
       r = std::move(t);
     }
+    if (dem::parameters_as_json(p) != dem::parameters_as_json(s_.base)) measure_scatter(p, r);
     o_.fitted = p;
     o_.base = r;
     specimen_E_ = compliance_reference_E(packing_, p, 1);
@@ -501,14 +493,21 @@ private:
 
   void add() {
     const int n = o_.base.all.segments;
-    const double bic_base = o_.base.all.value;
     for (const CandidateScore& sc : o_.ranking) {
       if (static_cast<int>(o_.fits.size()) >= s_.candidates_to_fit) break;
       if (sc.projection.explained <= 0.0) continue;
       CandidateFit f = fit_candidate(sc);
+      std::vector<LoopRun> null = realizations_;
+      if (f.E_scale != 1.0 || f.strength_scale != 1.0)
+        null.push_back(run("add", "base" + scales_label(Scales{f.E_scale, f.strength_scale}), scaled(Scales{f.E_scale, f.strength_scale})));
+      f.null_chi2 = f.null_held_out_chi2 = INFINITY;
+      for (const LoopRun& b : null) {
+        f.null_chi2 = std::min(f.null_chi2, b.all.value);
+        f.null_held_out_chi2 = std::min(f.null_held_out_chi2, b.held_out.value);
+      }
       f.bic = f.run.all.value + std::log(static_cast<double>(n));  // k = 1 parameter more than the base
-      f.delta_bic = f.bic - bic_base;
-      f.held_out_better = held_.empty() || f.run.held_out.value < o_.base.held_out.value;
+      f.delta_bic = f.bic - f.null_chi2;
+      f.held_out_better = held_.empty() || f.run.held_out.value < f.null_held_out_chi2;
       f.within_noise = f.run.all.value <= chi_square_95(f.run.all.segments);
       f.accepted = f.delta_bic < 0.0 && f.held_out_better;
       const bool sufficient = f.accepted && f.within_noise;
@@ -543,6 +542,7 @@ private:
   std::vector<double> pressures_;
   bool gauge_ = false, E_from_gauge_ = false;
   double specimen_E_ = 0.0, E_scatter_ = 0.0, E_mean_start_ = 0.0;
+  std::vector<LoopRun> realizations_;  // the base's, at the fitted base (the first is o_.base)
   std::vector<std::pair<std::string, std::pair<Scales, LoopRun>>> trace_runs_;  // effect: its run at the probe
   std::vector<std::vector<double>> model_var_;  // per scored test, per measured point (Pa^2)
   std::vector<double> peak_var_;                // per scored test (Pa^2)

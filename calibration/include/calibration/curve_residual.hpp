@@ -39,6 +39,10 @@ std::string segment_name(CurveSegment s);
 
 // The upper ends of toe and linear as fractions of the measured peak deviator.
 inline constexpr double toe_end_fraction = 0.3, linear_end_fraction = 0.7;
+// The segment of a point before the peak with deviator q on a curve whose peak deviator is q_peak.
+inline CurveSegment segment_of(double q, double q_peak) {
+  return q < toe_end_fraction * q_peak ? CurveSegment::toe : q < linear_end_fraction * q_peak ? CurveSegment::linear : CurveSegment::pre_peak;
+}
 
 struct SegmentResidual {
   int points = 0;            // measured points compared (1 for peak; 0: none, not scored)

@@ -14,8 +14,10 @@
 //    between realizations: the first step uses the mean E of the four below).
 //    Before the fit, the model's own scatter at the start: three more realizations under changes
 //    of the bond strengths (x 1 +- 0.001, 1.002) that no measurement resolves; a 300-sphere
-//    specimen is chaotic (a 0.6% change moved one peak by 10%), so this scatter is part of every
-//    point's variance, and the fit moves a scale only when the mismatch exceeds it.
+//    specimen is chaotic (a 0.6% change moved one peak by 10%), so this scatter, pooled over the
+//    tests and counted for both specimens (calibration/model_scatter.hpp), is part of every
+//    point's variance, and the fit moves a scale only when the mismatch exceeds it. When the fit
+//    moved the scales, three more realizations at the fitted base measure the scatter there.
 // 2. Residual: calibration/curve_residual.hpp, per test and segment, against the stated
 //    uncertainty and the model's scatter; significant when chi2 lies above its 95% point for that
 //    many segments.
@@ -28,8 +30,11 @@
 //    scales re-fitted at each value as in the trace); judged by
 //    the Bayesian information criterion over segments, chi2 + k ln n (the segment is the
 //    observation: residuals along a curve are correlated), and by the held-out tests (every second
-//    confinement, never used to choose the value). A candidate is attributed only when it lowers
-//    the BIC, does not worsen the held-out tests, and leaves a residual the noise explains;
+//    confinement, never used to choose the value), both against the base at its fairest (the
+//    best of its realizations at the fitted base and of the base at the candidate's scales: a
+//    search that keeps the best of its values keeps the best of as many realizations, and a
+//    candidate must not win by the extra re-fit of the scales alone). A candidate is attributed
+//    only when it lowers the BIC, does not worsen the held-out tests, and leaves a residual the noise explains;
 //    otherwise the loop says "unexplained" and shows the best partial candidate.
 // Every model run is a job of (parameters, packing, pressures) recorded in the history as it
 // finishes: a resumed loop replays the same decisions and runs only what is missing.
@@ -94,7 +99,12 @@ struct CandidateFit {
   double strength_scale = 1.0;       // of c and T at the value, relative to the base fit
   double E_scale = 1.0;              // of E_c at the value, relative to the base fit
   LoopRun run;                       // at the fitted value
-  double bic = 0.0, delta_bic = 0.0; // delta against the base model (negative: better)
+  // The base without the effect at its fairest: the lowest chi2 of the base's realizations at the
+  // fitted base and of the base at this fit's scales (what the candidate's extra re-fit of the
+  // scales gives the base alone). The candidate is compared with it, not with the base run:
+  // choosing the best of a search's values picks the best of as many realizations.
+  double null_chi2 = 0.0, null_held_out_chi2 = 0.0;
+  double bic = 0.0, delta_bic = 0.0; // chi2 + ln n against the null's chi2 (negative: better)
   bool held_out_better = false;
   bool within_noise = false;         // chi2 below its 95% point
   bool accepted = false;
@@ -109,10 +119,14 @@ struct LoopOutcome {
   double E_target = 0.0;             // Pa, what the elastic fit matched
   std::string E_target_source;
   dem::Parameters fitted;            // the base after step 1
-  // The model's own scatter at the start point (four realizations, measure_scatter): the sd of each
-  // test's peak (Pa) and of E (relative); part of every point's variance.
+  // The model's own scatter at the start point (four realizations, pooled over tests:
+  // calibration/model_scatter.hpp): one realization's sd relative to the deviator per segment
+  // (toe, linear, pre_peak, peak), the sd of each test's peak (Pa) and of E (relative). Twice its
+  // variance enters every point's (the measured specimen and the computed one).
+  std::vector<double> scatter_relative_sd;
   std::vector<double> scatter_peak_sd;
   double scatter_E_relative = 0.0;
+  std::vector<double> base_realization_chi2;  // of the realizations at the fitted base
   LoopRun base;
   double chi2_95 = 0.0;              // for the base's segments
   bool significant = false;
