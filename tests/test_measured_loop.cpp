@@ -4,6 +4,7 @@
 #include "calibration/curve_residual.hpp"
 #include "calibration/dataset.hpp"
 #include "calibration/effect_candidates.hpp"
+#include "calibration/measured_loop.hpp"
 #include "calibration/model_scatter.hpp"
 #include "dem/effects.hpp"
 #include "dem/input.hpp"
@@ -138,6 +139,43 @@ TEST(ModelScatter, PoolsTheRelativeVarianceOverTestsAndCountsBothSpecimens) {
   EXPECT_TRUE(std::isnan(sample_moments({1.0, NAN}).variance));
   EXPECT_THROW(pooled_model_scatter(measured, p, {realizations[0]}), std::invalid_argument);
   EXPECT_THROW(pooled_model_scatter(measured, {0.0}, realizations), std::invalid_argument);
+}
+
+// A candidate is judged against the best of the null runs, not the base run: one that beats the
+// base run (chi2 30) but not the best base realization (22) by ln 12 = 2.48 is not accepted, nor one
+// whose held-out tests are worse than the null's best; one that beats both is, and is within the
+// noise only below chi2's 95% point (21.03 for 12 segments).
+TEST(JudgeCandidate, BeatsTheBestOfTheNullRunsNotTheBaseRun) {
+  auto run = [](double all, double held) {
+    LoopRun r;
+    r.all = {all, 12};
+    r.held_out = {held, 4};
+    return r;
+  };
+  const std::vector<LoopRun> null{run(30.0, 10.0), run(22.0, 9.0), run(25.0, 6.0)};
+  CandidateFit f;
+  f.run = run(20.0, 5.0);  // 20 + 2.48 > 22
+  judge_candidate(f, null, 12, true);
+  EXPECT_DOUBLE_EQ(f.null_chi2, 22.0);
+  EXPECT_DOUBLE_EQ(f.null_held_out_chi2, 6.0);
+  EXPECT_NEAR(f.delta_bic, 20.0 + std::log(12.0) - 22.0, 1e-12);
+  EXPECT_FALSE(f.accepted);
+  EXPECT_TRUE(f.within_noise);
+  f.run = run(15.0, 6.5);  // beats the chi2, not the held-out tests
+  judge_candidate(f, null, 12, true);
+  EXPECT_FALSE(f.held_out_better);
+  EXPECT_FALSE(f.accepted);
+  judge_candidate(f, null, 12, false);  // no held-out tests: nothing to worsen
+  EXPECT_TRUE(f.accepted);
+  f.run = run(19.0, 5.0);
+  judge_candidate(f, null, 12, true);
+  EXPECT_TRUE(f.accepted);
+  EXPECT_TRUE(f.within_noise);
+  f.run = run(21.5, 5.0);
+  judge_candidate(f, {run(40.0, 10.0)}, 12, true);
+  EXPECT_TRUE(f.accepted);
+  EXPECT_FALSE(f.within_noise);
+  EXPECT_THROW(judge_candidate(f, {}, 12, true), std::invalid_argument);
 }
 
 TEST(ChiSquare, NinetyFivePercentPointMatchesTheTable) {

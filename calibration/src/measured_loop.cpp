@@ -12,6 +12,7 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 namespace calibration {
 
@@ -500,16 +501,7 @@ private:
       std::vector<LoopRun> null = realizations_;
       if (f.E_scale != 1.0 || f.strength_scale != 1.0)
         null.push_back(run("add", "base" + scales_label(Scales{f.E_scale, f.strength_scale}), scaled(Scales{f.E_scale, f.strength_scale})));
-      f.null_chi2 = f.null_held_out_chi2 = INFINITY;
-      for (const LoopRun& b : null) {
-        f.null_chi2 = std::min(f.null_chi2, b.all.value);
-        f.null_held_out_chi2 = std::min(f.null_held_out_chi2, b.held_out.value);
-      }
-      f.bic = f.run.all.value + std::log(static_cast<double>(n));  // k = 1 parameter more than the base
-      f.delta_bic = f.bic - f.null_chi2;
-      f.held_out_better = held_.empty() || f.run.held_out.value < f.null_held_out_chi2;
-      f.within_noise = f.run.all.value <= chi_square_95(f.run.all.segments);
-      f.accepted = f.delta_bic < 0.0 && f.held_out_better;
+      judge_candidate(f, null, n, !held_.empty());
       const bool sufficient = f.accepted && f.within_noise;
       o_.fits.push_back(std::move(f));
       if (sufficient && s_.stop_at_first_sufficient) break;
@@ -553,6 +545,20 @@ private:
 };
 
 }  // namespace
+
+void judge_candidate(CandidateFit& f, const std::vector<LoopRun>& null, int segments, bool has_held_out) {
+  if (null.empty()) throw std::invalid_argument("judge_candidate: no null run");
+  f.null_chi2 = f.null_held_out_chi2 = INFINITY;
+  for (const LoopRun& b : null) {
+    f.null_chi2 = std::min(f.null_chi2, b.all.value);
+    f.null_held_out_chi2 = std::min(f.null_held_out_chi2, b.held_out.value);
+  }
+  f.bic = f.run.all.value + std::log(static_cast<double>(segments));  // k = 1 parameter more than the base
+  f.delta_bic = f.bic - f.null_chi2;
+  f.held_out_better = !has_held_out || f.run.held_out.value < f.null_held_out_chi2;
+  f.within_noise = f.run.all.value <= chi_square_95(f.run.all.segments);
+  f.accepted = f.delta_bic < 0.0 && f.held_out_better;
+}
 
 LoopOutcome run_measured_loop(const Dataset& data, const dem::Particles& packing, const LoopSettings& s, History& history,
                               const std::function<void(const std::string&)>& say) {

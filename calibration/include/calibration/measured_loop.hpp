@@ -140,6 +140,14 @@ struct LoopOutcome {
   double wall_s = 0.0;
 };
 
+// The add step's judgement of a fitted candidate `f` (its run at the fitted value; one parameter
+// more than the base) against `null`, the base's runs it must beat (its realizations at the fitted
+// base, the base at the candidate's scales): fills null_chi2 and null_held_out_chi2 (the lowest of
+// the null runs'), bic = chi2 + ln(segments), delta_bic against the null's chi2, held_out_better
+// (always, without held-out tests), within_noise (chi2 at most its 95% point) and accepted
+// (delta_bic < 0 and held_out_better).
+void judge_candidate(CandidateFit& f, const std::vector<LoopRun>& null, int segments, bool has_held_out);
+
 // Runs (or resumes, from `history`) the loop; `say` gets a line per model run with its stage and
 // an ETA. Throws dem::InputError when the dataset has no curve to compare.
 LoopOutcome run_measured_loop(const Dataset& data, const dem::Particles& packing, const LoopSettings& s, History& history,
