@@ -125,3 +125,10 @@ add_test(NAME cli_calibrate_reversed_bounds COMMAND ${calibrate_exe} --target ${
 set_tests_properties(cli_calibrate_reversed_bounds PROPERTIES PASS_REGULAR_EXPRESSION "--c-MPa needs two numbers lo,hi with lo <= hi")
 add_test(NAME cli_calibrate_budget_below_design COMMAND ${calibrate_exe} --target ${PROJECT_SOURCE_DIR}/data/ldb_granite_martin1997 --quick --budget 3 --out ${CMAKE_CURRENT_BINARY_DIR}/calibrate_small_budget)
 set_tests_properties(cli_calibrate_budget_below_design PROPERTIES PASS_REGULAR_EXPRESSION "--budget 3 is below the start design of 8")
+
+# The command-line tests too, like the gtests above: one OpenMP thread each and no spinning (a test
+# that wants threads asks with --threads), so two side by side do not fight for the cores:
+# cli_measured_loop took 148 s beside another test with the default two spinning threads, 44 s
+# with these.
+get_property(command_line_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${command_line_tests} PROPERTIES ENVIRONMENT "${test_env}")
