@@ -239,7 +239,7 @@ int run(int argc, char** argv, const MpiSession& mpi) {
       for (const calibration::EnvelopePoint& e : points) {
         calibration::MeasuredTest t;
         t.confining_pressure = e.confining_pressure;
-        t.type = e.confining_pressure > 0.0 ? dem::TestKind::triaxial : dem::TestKind::uniaxial;
+        t.type = calibration::compression_kind(e.confining_pressure);
         for (const auto& [strain, stress] : e.curve) {
           t.axial_strain.push_back(strain);
           t.sigma_1.push_back(stress);

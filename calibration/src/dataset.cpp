@@ -1,6 +1,5 @@
 #include "calibration/dataset.hpp"
 
-#include "calibration/envelope.hpp"
 
 #include "dem/input.hpp"
 

@@ -3,6 +3,7 @@
 #include "dem/bonded_specimen.hpp"
 #include "dem/laboratory_test.hpp"
 
+#include "calibration/dataset.hpp"
 #include "calibration/history.hpp"
 
 #include <algorithm>
@@ -25,7 +26,7 @@ double envelope_misfit(const std::vector<double>& measured, const std::vector<do
 
 namespace {
 EnvelopePoint run_point(dem::Parameters p, const dem::Particles& packing, double pressure) {
-  p.test.type = pressure > 0.0 ? dem::TestKind::triaxial : dem::TestKind::uniaxial;
+  p.test.type = compression_kind(pressure);
   p.test.confining_pressure = pressure;
   auto sim = dem::make_bonded_simulation(packing, p);
   const dem::TestResult r = dem::run_laboratory_test(*sim, p);

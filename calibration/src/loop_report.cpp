@@ -146,7 +146,7 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
      << f4(o.fitted.contact.E_c * 1e-9) << " GPa; bond strengths c " << f4(o.fitted.contact.cohesion * 1e-6) << " MPa, T "
      << f4(o.fitted.contact.tensile_strength * 1e-6) << " MPa (scaled together to the peaks); phi "
      << f4(o.fitted.contact.friction_angle * 180.0 / M_PI) << " deg and K_s/K_n " << f4(o.fitted.contact.ks_kn)
-     << " as the input's.\n\nThe model's own scatter at the start (four realizations under bond-strength changes of 0.1-0.2%, "
+     << " as the input's.\n\nThe model's own scatter at the fitted base (four realizations under bond-strength changes of 0.1-0.2%, "
      << "pooled over the tests): sd relative to the deviator";
   for (std::size_t g = 0; g < o.scatter_relative_sd.size(); ++g)
     md << (g ? ", " : " ") << segment_name(scored_segments[g]) << " " << f4(100.0 * o.scatter_relative_sd[g]) << "%";

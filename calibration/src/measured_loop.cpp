@@ -260,10 +260,11 @@ private:
     return std::sqrt(var / n) / (mean_peak / n) / std::sqrt(n);
   }
 
-  // The model's own scatter at the start: realizations under changes of the bond strengths no
-  // measurement resolves (x 1 +- 1e-3, 1 + 2e-3), with `start` the fourth; pooled over tests and
-  // points per segment and counted for both specimens, measured and computed
-  // (calibration/model_scatter.hpp). And the sample scatter of E.
+  // The model's own scatter at p: realizations under changes of the bond strengths no
+  // measurement resolves (x 1 +- 1e-3, 1 + 2e-3), with `start` (the run at p) the fourth; pooled
+  // over tests and points per segment and counted for both specimens, measured and computed
+  // (calibration/model_scatter.hpp). And the sample scatter of E. Every realization, `start`
+  // included, is then scored against that variance: they are the base's null runs.
   void measure_scatter(const dem::Parameters& p, LoopRun& start) {
     std::vector<LoopRun> runs{start};
     for (double f : {1.001, 0.999, 1.002})
@@ -288,14 +289,13 @@ private:
     E_mean_start_ = e.mean;
     E_scatter_ = std::sqrt(e.variance) / e.mean;
     o_.scatter_E_relative = E_scatter_;
-    score(start);
-    realizations_.clear();
+    realizations_ = std::move(runs);
     o_.base_realization_chi2.clear();
-    for (LoopRun& r : runs) {
+    for (LoopRun& r : realizations_) {
       score(r);
       o_.base_realization_chi2.push_back(r.all.value);
-      realizations_.push_back(r);
     }
+    start = realizations_.front();
   }
 
   double model_E(const LoopRun& r) const {
@@ -323,6 +323,7 @@ private:
     // Each rescale is kept only if it lowers chi2 (the model's E and peaks scatter between
     // realizations: a step read off one realization can overshoot), and moves by at most 2x.
     double E_model = E_mean_start_;  // the realizations' mean, the first step's best estimate
+    bool moved = false;
     for (int k = 0; k < 2; ++k) {
       const double e = std::log(o_.E_target / E_model), c = mean_log_peak_ratio(r.residual);
       if (std::abs(e) < std::max(0.005, E_scatter_) && std::abs(c) < peak_tolerance()) break;
@@ -332,10 +333,11 @@ private:
       LoopRun t = run("fit", "E_c and strengths rescaled", q);
       if (!(t.all.value < r.all.value)) break;
       p = q;
+      moved = true;
       E_model = model_E(t);
       r = std::move(t);
     }
-    if (dem::parameters_as_json(p) != dem::parameters_as_json(s_.base)) measure_scatter(p, r);
+    if (moved) measure_scatter(p, r);  // the scatter, and the null runs, at the fitted base
     o_.fitted = p;
     o_.base = r;
     specimen_E_ = compliance_reference_E(packing_, p, 1);
@@ -499,8 +501,8 @@ private:
       if (sc.projection.explained <= 0.0) continue;
       CandidateFit f = fit_candidate(sc);
       std::vector<LoopRun> null = realizations_;
-      if (f.E_scale != 1.0 || f.strength_scale != 1.0)
-        null.push_back(run("add", "base" + scales_label(Scales{f.E_scale, f.strength_scale}), scaled(Scales{f.E_scale, f.strength_scale})));
+      const Scales k{f.E_scale, f.strength_scale};
+      if (k.E != 1.0 || k.strength != 1.0) null.push_back(run("add", "base" + scales_label(k), scaled(k)));
       judge_candidate(f, null, n, !held_.empty());
       const bool sufficient = f.accepted && f.within_noise;
       o_.fits.push_back(std::move(f));

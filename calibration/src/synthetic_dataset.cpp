@@ -55,7 +55,7 @@ Dataset synthetic_dataset(const std::string& name, const dem::Parameters& p, con
   for (const EnvelopePoint& e : computed) {
     MeasuredTest t;
     t.confining_pressure = o.confining_label_factor * e.confining_pressure;
-    t.type = e.confining_pressure > 0.0 ? dem::TestKind::triaxial : dem::TestKind::uniaxial;
+    t.type = compression_kind(e.confining_pressure);
     std::vector<double> strain, stress;
     for (std::size_t i = 0; i < e.curve.size(); ++i) {
       strain.push_back(o.gauge ? e.gauge_axial_strain[i] : e.curve[i].first);

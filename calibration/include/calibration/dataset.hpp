@@ -10,6 +10,12 @@
 
 namespace calibration {
 
+// A compression test's type by its confinement, the dataset format's rule: uniaxial at p = 0,
+// triaxial above.
+inline dem::TestKind compression_kind(double confining_pressure) {
+  return confining_pressure > 0.0 ? dem::TestKind::triaxial : dem::TestKind::uniaxial;
+}
+
 struct MeasuredTest {
   double confining_pressure = 0.0;  // Pa
   dem::TestKind type = dem::TestKind::uniaxial;  // type: uniaxial (p = 0) or triaxial (p > 0)

@@ -119,7 +119,7 @@ struct LoopOutcome {
   double E_target = 0.0;             // Pa, what the elastic fit matched
   std::string E_target_source;
   dem::Parameters fitted;            // the base after step 1
-  // The model's own scatter at the start point (four realizations, pooled over tests:
+  // The model's own scatter at the fitted base (four realizations there, pooled over tests:
   // calibration/model_scatter.hpp): one realization's sd relative to the deviator per segment
   // (toe, linear, pre_peak, peak), the sd of each test's peak (Pa) and of E (relative). Twice its
   // variance enters every point's (the measured specimen and the computed one).
