@@ -9,6 +9,7 @@ add_library(calibration
   src/loop_report.cpp
   src/measured_loop.cpp
   src/model_scatter.cpp
+  src/modulus_evidence.cpp
   src/gp_optimizer.cpp
   src/history.cpp
   src/job_pool.cpp

@@ -1,11 +1,12 @@
 // The measured-data loop's pieces that need no simulation (issue 13): the residual's segments,
 // its errors in both coordinates, chi-square and its 95% point, the projection that ranks the
-// candidates, the model's pooled scatter, the candidates' keys in the catalogue, and the dataset format's new fields.
+// candidates, the model's pooled scatter, the moduli's evidence on E_c, the add step's search, the candidates' keys in the catalogue, and the dataset format's new fields.
 #include "calibration/curve_residual.hpp"
 #include "calibration/dataset.hpp"
 #include "calibration/effect_candidates.hpp"
 #include "calibration/measured_loop.hpp"
 #include "calibration/model_scatter.hpp"
+#include "calibration/modulus_evidence.hpp"
 #include "dem/effects.hpp"
 #include "dem/input.hpp"
 
@@ -139,6 +140,60 @@ TEST(ModelScatter, PoolsTheRelativeVarianceOverTestsAndCountsBothSpecimens) {
   EXPECT_TRUE(std::isnan(sample_moments({1.0, NAN}).variance));
   EXPECT_THROW(pooled_model_scatter(measured, p, {realizations[0]}), std::invalid_argument);
   EXPECT_THROW(pooled_model_scatter(measured, {0.0}, realizations), std::invalid_argument);
+}
+
+// A curve's modulus over a window of its peak deviator is its slope, with no error on a straight
+// line and the textbook standard error on a line with alternating residuals; readings combine by
+// inverse variance; ln E's variance is the sample variance of the logs.
+TEST(ModulusEvidence, SlopeOverTheWindowAndInverseVarianceMean) {
+  const Curve c = linear_curve(50e9, 200e6, 10e6, 99);
+  const CurveModulus m = curve_modulus(c.strain, c.sigma_1, 10e6, 0.3, 0.7);
+  EXPECT_NEAR(m.E, 50e9, 1e-6 * 50e9);
+  EXPECT_NEAR(m.relative_se, 0.0, 1e-9);
+  // Over the window of a higher peak (400 MPa: 120-280 MPa) only the rise's points above 120 MPa count.
+  EXPECT_NEAR(curve_modulus(c.strain, c.sigma_1, 10e6, 0.3, 0.7, 400e6).E, 50e9, 1e-6 * 50e9);
+  // x = 0..3, y = 2x +- 1 alternating: slope 1.6 (by least squares), residuals give se^2 = sse/(n-2)/sxx.
+  const std::vector<double> x{0.0, 1.0, 2.0, 3.0, 3.5}, y{1.0, 1.0, 5.0, 5.0, 6.0};  // the last row is the peak, not in the rise
+  const CurveModulus a = curve_modulus(x, y, 0.0, 0.0, 1.0);
+  EXPECT_NEAR(a.E, 1.6, 1e-12);
+  EXPECT_NEAR(a.relative_se, std::sqrt(3.2 / 2.0 / 5.0) / 1.6, 1e-12);
+  EXPECT_TRUE(std::isnan(curve_modulus({0.0, 1.0}, {0.0, 1.0}, 0.0, 0.0, 1.0).E));  // the peak's own row is not in the rise
+  const ModulusStep s = combine_modulus_readings({{0.1, 0.01}, {0.4, 0.04}, {NAN, 0.01}, {1.0, 0.0}});
+  EXPECT_NEAR(s.log_step, (0.1 / 0.01 + 0.4 / 0.04) / (1 / 0.01 + 1 / 0.04), 1e-12);
+  EXPECT_NEAR(s.sd, std::sqrt(1.0 / (1 / 0.01 + 1 / 0.04)), 1e-12);
+  EXPECT_EQ(combine_modulus_readings({}).log_step, 0.0);
+  EXPECT_TRUE(std::isinf(combine_modulus_readings({{0.3, NAN}}).sd));
+  EXPECT_NEAR(log_variance({std::exp(1.0), std::exp(3.0), -1.0, NAN}), 2.0, 1e-12);
+  EXPECT_TRUE(std::isnan(log_variance({2.0})));
+}
+
+// The add step's search brackets the least chi2 before it refines it: on chi2 = 100 (u - 0.3)^2
+// from u = 0 and 0.2 it steps outward by the distance to the next (0.2); with the minimum
+// bracketed the parabola's vertex is 0.3 exactly, then the middles beside the best, the wider side
+// first; a best at the range's bound is refined towards its neighbour, a step beyond it clamped.
+TEST(NextSearchValues, BracketsThenTakesTheParabolasVertex) {
+  auto chi2 = [](double u) { return 100.0 * (u - 0.3) * (u - 0.3); };
+  std::vector<std::pair<double, double>> tried{{0.0, chi2(0.0)}, {0.2, chi2(0.2)}};
+  std::vector<double> next = next_search_values(tried, 0.0, 0.6, 0.03);
+  ASSERT_EQ(next.size(), 1u);
+  EXPECT_NEAR(next[0], 0.4, 1e-12);
+  tried.emplace_back(0.5, chi2(0.5));
+  next = next_search_values(tried, 0.0, 0.6, 0.03);
+  ASSERT_EQ(next.size(), 3u);
+  EXPECT_NEAR(next[0], 0.3, 1e-12);   // the vertex
+  EXPECT_NEAR(next[1], 0.35, 1e-12);  // the middle of the wider side (0.2 to 0.5)
+  EXPECT_NEAR(next[2], 0.1, 1e-12);
+  // Points close together at one end: the outward step is half the span tried, not their spacing.
+  next = next_search_values({{0.0, 9.0}, {0.18, 2.0}, {0.2, 1.0}}, 0.0, 0.6, 0.03);
+  EXPECT_NEAR(next[0], 0.3, 1e-12);
+  // The least chi2 at the lower bound: the middle towards its neighbour.
+  next = next_search_values({{0.0, 1.0}, {0.2, 2.0}}, 0.0, 0.6, 0.03);
+  ASSERT_EQ(next.size(), 2u);
+  EXPECT_NEAR(next[0], 0.1, 1e-12);
+  // A step beyond the range is clamped to its bound.
+  next = next_search_values({{0.3, 2.0}, {0.5, 1.0}}, 0.0, 0.6, 0.03);
+  EXPECT_NEAR(next[0], 0.6, 1e-12);
+  EXPECT_THROW(next_search_values({}, 0.0, 1.0, 0.1), std::invalid_argument);
 }
 
 // A candidate is judged against the best of the null runs, not the base run: one that beats the

@@ -36,7 +36,8 @@ json run_json(const LoopRun& r) {
   json res = json::array();
   for (const CurveResidual& c : r.residual) res.push_back(residual_json(c));
   return {{"stage", r.stage}, {"label", r.label}, {"chi2_all", r.all.value}, {"segments_all", r.all.segments},
-          {"chi2_fit_tests", r.fit.value}, {"chi2_held_out_tests", r.held_out.value}, {"residual", res}, {"wall_s", r.wall_s}};
+          {"chi2_fit_tests", r.fit.value}, {"chi2_held_out_tests", r.held_out.value}, {"residual", res},
+          {"lab_modulus_z", std::isfinite(r.lab_modulus_z) ? json(r.lab_modulus_z) : json()}, {"wall_s", r.wall_s}};
 }
 
 std::string f4(double v) {
@@ -78,7 +79,7 @@ json to_json(const LoopOutcome& o) {
                     {"strength_scale", f.strength_scale}, {"E_c_scale", f.E_scale}, {"bic", f.bic}, {"delta_bic", f.delta_bic},
                     {"null_chi2", f.null_chi2}, {"null_held_out_chi2", f.null_held_out_chi2},
                     {"held_out_better", f.held_out_better}, {"within_noise", f.within_noise}, {"accepted", f.accepted},
-                    {"path_value_chi2_fit_tests", path}, {"run", run_json(f.run)}, {"rms_percent", rms_percent(f.run)}});
+                    {"own_scatter_chi2", f.own_scatter_chi2}, {"path_value_chi2_fit_tests", path}, {"run", run_json(f.run)}, {"rms_percent", rms_percent(f.run)}});
   }
   json held = json::array();
   for (std::size_t i : o.held_out) held.push_back(i);
@@ -108,7 +109,8 @@ json to_json(const LoopOutcome& o) {
                               }()},
                               {"specimens_in_variance", specimens_in_residual},
                               {"base_realization_chi2", o.base_realization_chi2},
-                              {"E_sd_relative", o.scatter_E_relative}}},
+                              {"gauge_E_sd_relative", std::isfinite(o.scatter_E_relative) ? json(o.scatter_E_relative) : json()},
+                              {"curve_E_sd_relative", std::isfinite(o.scatter_curve_E_relative) ? json(o.scatter_curve_E_relative) : json()}}},
           {"base", run_json(o.base)},
           {"chi2_95_base", o.chi2_95},
           {"residual_significant", o.significant},
@@ -152,8 +154,9 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
     md << (g ? ", " : " ") << segment_name(scored_segments[g]) << " " << f4(100.0 * o.scatter_relative_sd[g]) << "%";
   md << "; peak sd";
   for (double v : o.scatter_peak_sd) md << " " << f4(v * 1e-6);
-  md << " MPa (by confinement), E sd " << f4(100.0 * o.scatter_E_relative)
-     << "%. A point's variance counts it twice (the measured specimen and the computed one).\n\n";
+  md << " MPa (by confinement); sd of ln E " << (std::isfinite(o.scatter_E_relative) ? f4(100.0 * o.scatter_E_relative) + "% (unconfined gauges), " : "")
+     << f4(100.0 * o.scatter_curve_E_relative) << "% (a curve's slope over its linear segment). "
+     << "A point's variance counts it twice (the measured specimen and the computed one); so does the laboratory E's term of chi2.\n\n";
   md << "## 2. Residual of the base model (measured - computed sigma_1)\n\n"
      << "| p (MPa) | toe mean / rms (MPa) | linear | pre-peak | peak (MPa) | chi2 |\n|---|---|---|---|---|---|\n";
   for (const CurveResidual& r : o.base.residual) {
@@ -166,6 +169,8 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
     }
     md << " | " << f4(chi) << " |\n";
   }
+  if (std::isfinite(o.base.lab_modulus_z))
+    md << "\nLaboratory E against the unconfined test's gauge E: " << f4(o.base.lab_modulus_z) << " sd (one term of chi2).\n";
   md << "\nchi2 " << f4(o.base.all.value) << " over " << o.base.all.segments << " segments; its 95% point for noise alone "
      << f4(o.chi2_95) << ": the residual is " << (o.significant ? "significant" : "within the noise") << ".\n\n";
   if (!o.ranking.empty()) {
@@ -180,14 +185,16 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
     md << (o.held_out.empty() ? "none (fewer than 3 tests)" : "") << ")\n\n"
        << "The null each candidate is judged against: the lowest chi2 of the base's realizations at the fitted base (";
     for (std::size_t k = 0; k < o.base_realization_chi2.size(); ++k) md << (k ? ", " : "") << f4(o.base_realization_chi2[k]);
-    md << ") and of the base at the candidate's scales.\n\n"
+    md << ") and of the base at the candidate's scales, both with the base's scatter. An accepted candidate's residual is "
+       << "noise when its chi2 with its own scatter (four realizations at its value) is below the 95% point.\n\n"
        << "| effect | value | sd | E_c x, strengths x | chi2 all (base " << f4(o.base.all.value) << ") | null chi2 all | chi2 held out (base "
-       << f4(o.base.held_out.value) << ") | null held out | delta BIC | within noise | accepted |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+       << f4(o.base.held_out.value) << ") | null held out | delta BIC | accepted | chi2 with its own scatter | within noise |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const CandidateFit& f : o.fits)
       md << "| " << f.effect << " | " << f4(f.value) << " | " << (std::isfinite(f.sigma) ? f4(f.sigma) : "-") << " | "
          << f4(f.E_scale) << ", " << f4(f.strength_scale) << " | " << f4(f.run.all.value) << " | " << f4(f.null_chi2) << " | "
-         << f4(f.run.held_out.value) << " | " << f4(f.null_held_out_chi2) << " | " << f4(f.delta_bic)
-         << " | " << (f.within_noise ? "yes" : "no") << " | " << (f.accepted ? "yes" : "no") << " |\n";
+         << f4(f.run.held_out.value) << " | " << f4(f.null_held_out_chi2) << " | " << f4(f.delta_bic) << " | "
+         << (f.accepted ? "yes" : "no") << " | " << (f.own_scatter_chi2.empty() ? "-" : f4(f.own_scatter_chi2.front())) << " | "
+         << (f.within_noise ? "yes" : "no") << " |\n";
   }
   md << "\n## Error before and after (rms of the pre-peak residual over the measured peak)\n\nbefore "
      << f4(rms_percent(o.base)) << "%";

@@ -2,6 +2,7 @@
 
 #include "calibration/effect_candidates.hpp"
 #include "calibration/model_scatter.hpp"
+#include "calibration/modulus_evidence.hpp"
 #include "calibration/parameter_set.hpp"
 #include "calibration/strength_calibration.hpp"
 #include "dem/input.hpp"
@@ -117,23 +118,6 @@ Curve model_curve(const EnvelopePoint& e, bool gauge) {
   return c;
 }
 
-// The ISRM average modulus of a curve: least-squares slope of sigma_1 against strain over the
-// points of its rise between 40% and 60% of the peak deviator.
-double curve_modulus(const std::vector<double>& strain, const std::vector<double>& sigma_1, double p) {
-  const std::size_t i_peak =
-      static_cast<std::size_t>(std::max_element(sigma_1.begin(), sigma_1.end()) - sigma_1.begin());
-  const double q_peak = sigma_1[i_peak] - p;
-  std::vector<double> x, y;
-  for (std::size_t i = 0; i < i_peak; ++i) {
-    const double q = sigma_1[i] - p;
-    if (q >= 0.4 * q_peak && q <= 0.6 * q_peak) {
-      x.push_back(strain[i]);
-      y.push_back(sigma_1[i]);
-    }
-  }
-  return x.size() >= 2 ? dem::least_squares_slope(x, y) : NAN;
-}
-
 double mean_log_peak_ratio(const std::vector<CurveResidual>& r) {
   double s = 0.0;
   for (const CurveResidual& t : r) s += std::log(t.measured_peak / t.computed_peak);
@@ -191,10 +175,10 @@ public:
 
 private:
   // Planned runs for the ETA: fit up to 9 (start, scatter, two rescales, scatter at the fitted
-  // base), trace up to two per candidate, add ~1.5 per fit evaluation and the base at its scales.
+  // base), trace up to two per candidate, add ~2 per fit evaluation, the base at its scales and
+  // three realizations at the fitted value.
   int planned() const {
-    return 9 + 2 * static_cast<int>(effect_candidates().size()) +
-           s_.candidates_to_fit * (s_.fit_evaluations * 3 / 2 + 2);
+    return 9 + 2 * static_cast<int>(effect_candidates().size()) + s_.candidates_to_fit * (s_.fit_evaluations * 2 + 4);
   }
 
   LoopRun run(const std::string& stage, const std::string& label, const dem::Parameters& p) {
@@ -228,14 +212,22 @@ private:
     return r;
   }
 
-  void score(LoopRun& r) const {
+  // The model's scatter at one set of parameters, as a point's variance uses it (measured by
+  // `scatter_of`; empty before the first measurement: the stated uncertainties alone).
+  struct Noise {
+    ModelScatter curves;
+    double gauge_log_var = NAN, curve_log_var = NAN;  // of ln E: the unconfined gauge E, a curve's slope
+  };
+
+  void score(LoopRun& r) const { score(r, noise_); }
+  void score(LoopRun& r, const Noise& noise) const {
     r.residual.clear();
     for (std::size_t k = 0; k < scored_.size(); ++k) {
       const MeasuredTest& t = d_.tests[scored_[k]];
       PointErrors errors{o_.uncertainty_stress, o_.uncertainty_strain, {}, 0.0};
-      if (!model_var_.empty()) {
-        errors.model_variance = model_var_[k];
-        errors.peak_model_variance = peak_var_[k];
+      if (!noise.curves.point_variance.empty()) {
+        errors.model_variance = noise.curves.point_variance[k];
+        errors.peak_model_variance = noise.curves.peak_variance[k];
       }
       r.residual.push_back(
           curve_residual({t.axial_strain, t.sigma_1}, model_curve(r.points[k], gauge_), t.confining_pressure, errors));
@@ -246,6 +238,16 @@ private:
       (std::find(held_.begin(), held_.end(), k) != held_.end() ? held : fit).push_back(r.residual[k]);
     r.fit = chi_square(fit);
     r.held_out = chi_square(held);
+    // The laboratory E is one more observation, of the unconfined test (never held out): its
+    // reading against the gauge E over its sd, the two specimens' scatter (modulus_evidence.hpp).
+    r.lab_modulus_z = NAN;
+    if (E_from_gauge_ && std::isfinite(noise.gauge_log_var) && noise.gauge_log_var > 0.0) {
+      r.lab_modulus_z = std::log(o_.E_target / r.points.front().E_gauge) / std::sqrt(specimens_in_residual * noise.gauge_log_var);
+      for (ChiSquare* c : {&r.all, &r.fit}) {
+        c->value += r.lab_modulus_z * r.lab_modulus_z;
+        ++c->segments;
+      }
+    }
   }
 
   // The peaks' own noise as a relative tolerance on their mean ratio: below it a re-fit of the
@@ -254,41 +256,64 @@ private:
     double mean_peak = 0.0, var = 0.0;
     for (std::size_t k = 0; k < scored_.size(); ++k) {
       mean_peak += d_.tests[scored_[k]].peak_sigma_1;
-      var += o_.uncertainty_stress * o_.uncertainty_stress + (peak_var_.empty() ? 0.0 : peak_var_[k]);
+      var += o_.uncertainty_stress * o_.uncertainty_stress + (noise_.curves.peak_variance.empty() ? 0.0 : noise_.curves.peak_variance[k]);
     }
     const double n = static_cast<double>(scored_.size());
     return std::sqrt(var / n) / (mean_peak / n) / std::sqrt(n);
   }
 
-  // The model's own scatter at p: realizations under changes of the bond strengths no
-  // measurement resolves (x 1 +- 1e-3, 1 + 2e-3), with `start` (the run at p) the fourth; pooled
-  // over tests and points per segment and counted for both specimens, measured and computed
-  // (calibration/model_scatter.hpp). And the sample scatter of E. Every realization, `start`
-  // included, is then scored against that variance: they are the base's null runs.
-  void measure_scatter(const dem::Parameters& p, LoopRun& start) {
+  // Three more realizations of the run `start` at p: changes of the bond strengths no measurement
+  // resolves (x 1 +- 1e-3, 1 + 2e-3); `start` first.
+  std::vector<LoopRun> realizations(const std::string& stage, const std::string& what, const dem::Parameters& p, const LoopRun& start) {
     std::vector<LoopRun> runs{start};
     for (double f : {1.001, 0.999, 1.002})
-      runs.push_back(run("fit", "scatter: strengths x" + fmt(f), scaled_strength(p, f)));
+      runs.push_back(run(stage, what + "scatter: strengths x" + fmt(f), scaled_strength(p, f)));
+    return runs;
+  }
+
+  // The scatter of realizations: the curves' pooled over tests and points per segment and counted
+  // for both specimens, measured and computed (calibration/model_scatter.hpp); the moduli's
+  // (calibration/modulus_evidence.hpp): the unconfined test's gauge E, and the curves' slopes
+  // pooled over the tests (each test's variance of ln E has the same degrees of freedom: their mean).
+  Noise scatter_of(const std::vector<LoopRun>& runs) const {
+    Noise n;
     std::vector<Curve> measured;
     for (std::size_t i : scored_) measured.push_back({d_.tests[i].axial_strain, d_.tests[i].sigma_1});
-    std::vector<std::vector<Curve>> realizations;
+    std::vector<std::vector<Curve>> curves;
     for (const LoopRun& r : runs) {
-      realizations.emplace_back();
-      for (const EnvelopePoint& e : r.points) realizations.back().push_back(model_curve(e, gauge_));
+      curves.emplace_back();
+      for (const EnvelopePoint& e : r.points) curves.back().push_back(model_curve(e, gauge_));
     }
-    const ModelScatter m = pooled_model_scatter(measured, pressures_, realizations, specimens_in_residual);
-    model_var_ = m.point_variance;
-    peak_var_ = m.peak_variance;
+    n.curves = pooled_model_scatter(measured, pressures_, curves, specimens_in_residual);
+    std::vector<double> gauge;
+    for (const LoopRun& r : runs) gauge.push_back(r.points.front().E_gauge);
+    n.gauge_log_var = E_from_gauge_ ? log_variance(gauge) : NAN;
+    double v = 0.0;
+    int tests = 0;
+    for (std::size_t k = 0; k < scored_.size(); ++k) {
+      std::vector<double> E;
+      for (const LoopRun& r : runs) E.push_back(model_curve_modulus(r, k));
+      const double vk = log_variance(E);
+      if (std::isfinite(vk)) {
+        v += vk;
+        ++tests;
+      }
+    }
+    n.curve_log_var = tests > 0 ? v / tests : NAN;
+    return n;
+  }
+
+  // The model's own scatter at p, from `start` (the run at p) and three more realizations; every
+  // realization, `start` included, is then scored against it: they are the base's null runs.
+  void measure_scatter(const dem::Parameters& p, LoopRun& start) {
+    std::vector<LoopRun> runs = realizations("fit", "", p, start);
+    noise_ = scatter_of(runs);
     o_.scatter_relative_sd.clear();
-    for (double v : m.relative_variance) o_.scatter_relative_sd.push_back(std::sqrt(v));
+    for (double v : noise_.curves.relative_variance) o_.scatter_relative_sd.push_back(std::sqrt(v));
     o_.scatter_peak_sd.clear();
-    for (double v : peak_var_) o_.scatter_peak_sd.push_back(std::sqrt(v / specimens_in_residual));
-    std::vector<double> E;
-    for (const LoopRun& r : runs) E.push_back(model_E(r));
-    const SampleMoments e = sample_moments(E);
-    E_mean_start_ = e.mean;
-    E_scatter_ = std::sqrt(e.variance) / e.mean;
-    o_.scatter_E_relative = E_scatter_;
+    for (double v : noise_.curves.peak_variance) o_.scatter_peak_sd.push_back(std::sqrt(v / specimens_in_residual));
+    o_.scatter_E_relative = std::sqrt(noise_.gauge_log_var);
+    o_.scatter_curve_E_relative = std::sqrt(noise_.curve_log_var);
     realizations_ = std::move(runs);
     o_.base_realization_chi2.clear();
     for (LoopRun& r : realizations_) {
@@ -298,10 +323,48 @@ private:
     start = realizations_.front();
   }
 
-  double model_E(const LoopRun& r) const {
-    if (E_from_gauge_) return r.points.front().E_gauge;
-    const Curve c = model_curve(r.points.front(), gauge_);
-    return curve_modulus(c.strain, c.sigma_1, pressures_.front());
+  // The slope of test k's computed curve over the measured curve's linear segment (the stress range
+  // between toe_end_fraction and linear_end_fraction of its peak deviator).
+  double model_curve_modulus(const LoopRun& r, std::size_t k) const {
+    const Curve c = model_curve(r.points[k], gauge_);
+    const double p = pressures_[k];
+    return curve_modulus(c.strain, c.sigma_1, p, toe_end_fraction, linear_end_fraction, d_.tests[scored_[k]].peak_sigma_1 - p).E;
+  }
+
+  // The step on ln E_c that the moduli ask for, from the mean of `runs` (realizations at one set of
+  // parameters, or one run): the laboratory E against the unconfined test's gauge E and every
+  // curve's slope against the computed one's, each with the measured specimen's scatter and the
+  // mean's (the model's variance times 1 + 1/n), a slope's own standard error besides.
+  ModulusStep modulus_step(const std::vector<const LoopRun*>& runs) const {
+    const double n = static_cast<double>(runs.size());
+    std::vector<ModulusReading> readings;
+    if (E_from_gauge_) {
+      double l = 0.0;
+      for (const LoopRun* r : runs) l += std::log(o_.E_target / r->points.front().E_gauge);
+      readings.push_back({l / n, noise_.gauge_log_var * (1.0 + 1.0 / n)});
+    }
+    // Curves read from the ram carry the machine and the ends besides the specimen: beside a
+    // gauge reading they are no evidence on E_c alone (they would let E_c absorb a compliance).
+    if (E_from_gauge_ && !gauge_) return combine_modulus_readings(readings);
+    for (std::size_t k = 0; k < scored_.size(); ++k) {
+      double l = 0.0;
+      for (const LoopRun* r : runs) l += std::log(measured_modulus_[k].E / model_curve_modulus(*r, k));
+      const double se = measured_modulus_[k].relative_se;
+      readings.push_back({l / n, noise_.curve_log_var * (1.0 + 1.0 / n) + se * se});
+    }
+    return combine_modulus_readings(readings);
+  }
+
+  // The base's two scales' next factors from `runs` (the rule of step 1): E_c by the moduli's step
+  // when it exceeds its sd, c and T by the mean ratio of measured to computed peaks when it exceeds
+  // the peaks' noise; each by at most 2x. {1, 1}: nothing resolved.
+  std::pair<double, double> rescale_factors(const std::vector<const LoopRun*>& runs) const {
+    const ModulusStep e = modulus_step(runs);
+    double c = 0.0;
+    for (const LoopRun* r : runs) c += mean_log_peak_ratio(r->residual);
+    c /= static_cast<double>(runs.size());
+    return {std::abs(e.log_step) > std::max(0.005, e.sd) ? std::exp(std::clamp(e.log_step, -M_LN2, M_LN2)) : 1.0,
+            std::abs(c) > peak_tolerance() ? std::exp(std::clamp(c, -M_LN2, M_LN2)) : 1.0};
   }
 
   void fit_base() {
@@ -309,33 +372,42 @@ private:
     E_from_gauge_ = std::isfinite(d_.laboratory.E) && lowest.confining_pressure == 0.0;
     if (E_from_gauge_) {
       o_.E_target = d_.laboratory.E;
-      o_.E_target_source = "laboratory E (the unconfined test's gauges, ISRM average)";
+      o_.E_target_source = gauge_ ? "laboratory E (the unconfined test's gauges, ISRM average), with every curve's slope over its linear segment"
+                                  : "laboratory E (the unconfined test's gauges, ISRM average; the ram-strain curves are no evidence on E_c beside it)";
     } else {
-      o_.E_target = curve_modulus(lowest.axial_strain, lowest.sigma_1, lowest.confining_pressure);
-      o_.E_target_source = "the lowest confinement's curve, ISRM average (40-60% of the peak) in its strain measure";
+      o_.E_target = curve_modulus(lowest.axial_strain, lowest.sigma_1, lowest.confining_pressure).E;
+      o_.E_target_source = "every curve's slope over its linear segment in its strain measure (shown: the lowest confinement's ISRM average)";
     }
-    if (!(o_.E_target > 0.0))
-      throw dem::InputError("verify --suite measured: no modulus to fit in dataset " + d_.name +
-                            " (its lowest-confinement curve has no points between 40% and 60% of its peak)");
+    bool any_modulus = false;
+    for (std::size_t i : scored_) {
+      const MeasuredTest& t = d_.tests[i];
+      measured_modulus_.push_back(curve_modulus(t.axial_strain, t.sigma_1, t.confining_pressure, toe_end_fraction, linear_end_fraction));
+      any_modulus = any_modulus || measured_modulus_.back().E > 0.0;
+    }
+    if (!E_from_gauge_ && !any_modulus)
+      throw dem::InputError("verify --suite measured: no modulus to fit in dataset " + d_.name + ": no laboratory E, and no curve has two points between " +
+                            fmt(100 * toe_end_fraction) + "% and " + fmt(100 * linear_end_fraction) + "% of its peak deviator");
     dem::Parameters p = s_.base;
     LoopRun r = run("fit", "start", p);
     measure_scatter(p, r);
-    // Each rescale is kept only if it lowers chi2 (the model's E and peaks scatter between
-    // realizations: a step read off one realization can overshoot), and moves by at most 2x.
-    double E_model = E_mean_start_;  // the realizations' mean, the first step's best estimate
+    // Each rescale is kept only if it lowers chi2 (the model's moduli and peaks scatter between
+    // realizations: a step read off one realization can overshoot), and moves by at most 2x. The
+    // first step reads the mean of the four realizations.
+    std::vector<const LoopRun*> from;
+    for (const LoopRun& x : realizations_) from.push_back(&x);
     bool moved = false;
     for (int k = 0; k < 2; ++k) {
-      const double e = std::log(o_.E_target / E_model), c = mean_log_peak_ratio(r.residual);
-      if (std::abs(e) < std::max(0.005, E_scatter_) && std::abs(c) < peak_tolerance()) break;
+      const auto [fe, fc] = rescale_factors(from);
+      if (fe == 1.0 && fc == 1.0) break;
       dem::Parameters q = p;
-      q.contact.E_c *= std::exp(std::clamp(e, -M_LN2, M_LN2));
-      q = scaled_strength(q, std::exp(std::clamp(c, -M_LN2, M_LN2)));
+      q.contact.E_c *= fe;
+      q = scaled_strength(q, fc);
       LoopRun t = run("fit", "E_c and strengths rescaled", q);
       if (!(t.all.value < r.all.value)) break;
       p = q;
       moved = true;
-      E_model = model_E(t);
       r = std::move(t);
+      from = {&r};
     }
     if (moved) measure_scatter(p, r);  // the scatter, and the null runs, at the fitted base
     o_.fitted = p;
@@ -351,14 +423,16 @@ private:
         const SegmentResidual &b = o_.base.residual[k].segment[g], &e = with.residual[k].segment[g];
         s.push_back(b.points > 0 && e.points > 0 ? (b.mean - e.mean) / b.sd : 0.0);
       }
+    if (std::isfinite(o_.base.lab_modulus_z)) s.push_back(o_.base.lab_modulus_z - with.lab_modulus_z);
     return s;
   }
 
   void trace() {
-    const std::vector<double> r = residual_features(o_.base.residual);
+    std::vector<double> r = residual_features(o_.base.residual);
+    if (std::isfinite(o_.base.lab_modulus_z)) r.push_back(o_.base.lab_modulus_z);
     for (const EffectCandidate& c : effect_candidates()) {
       Scales k;
-      const LoopRun t = at_value("trace", c, c.probe, k);
+      const LoopRun t = at_value("trace", c, c.probe, k, 1);
       CandidateScore sc{c.effect, c.parameter, c.probe, project(r, signature(t)), t.all.value};
       o_.ranking.push_back(sc);
       trace_runs_.emplace_back(c.effect, std::make_pair(k, t));
@@ -386,20 +460,21 @@ private:
   // One value of a candidate, the base re-fitted where the effect interacts with it: an effect
   // that softens the specimen or weakens it (microcracks, heterogeneous bonds) is compensated by
   // E_c and the strengths in a fit of the base, so its signature is what remains after the scales
-  // are re-fitted. One rescale (when E or the peaks moved by more than their scatter), kept if it
-  // lowers chi2, as in the base fit.
-  LoopRun at_value(const std::string& stage, const EffectCandidate& c, double v, Scales& k) {
+  // are re-fitted. Up to `rescales` rescales by the base fit's rule (each when the moduli or the
+  // peaks ask for more than their scatter), each kept only if it lowers chi2.
+  LoopRun at_value(const std::string& stage, const EffectCandidate& c, double v, Scales& k, int rescales) {
     const std::string what = c.effect + " " + c.parameter + " " + fmt(v);
     LoopRun r = run(stage, what + scales_label(k), with_effect(scaled(k), c, v, specimen_E_));
-    const double e = std::log(o_.E_target / model_E(r)), lr = mean_log_peak_ratio(r.residual);
-    Scales next = k;
-    if (std::abs(e) > std::max(0.005, E_scatter_)) next.E *= std::exp(std::clamp(e, -M_LN2, M_LN2));
-    if (std::abs(lr) > peak_tolerance()) next.strength *= std::exp(std::clamp(lr, -M_LN2, M_LN2));
-    if (next.E == k.E && next.strength == k.strength) return r;
-    LoopRun t = run(stage, what + scales_label(next), with_effect(scaled(next), c, v, specimen_E_));
-    if (!(t.all.value < r.all.value)) return r;
-    k = next;
-    return t;
+    for (int i = 0; i < rescales; ++i) {
+      const auto [fe, fc] = rescale_factors({&r});
+      if (fe == 1.0 && fc == 1.0) break;
+      const Scales next{k.E * fe, k.strength * fc};
+      LoopRun t = run(stage, what + scales_label(next), with_effect(scaled(next), c, v, specimen_E_));
+      if (!(t.all.value < r.all.value)) break;
+      k = next;
+      r = std::move(t);
+    }
+    return r;
   }
 
   static std::string scales_label(const Scales& k) {
@@ -413,7 +488,9 @@ private:
     const EffectCandidate& c = effect_candidate(sc.effect);
     auto to_u = [&](double v) { return c.log_scale ? std::log(v) : v; };
     auto from_u = [&](double u) { return c.log_scale ? std::exp(u) : u; };
-    const double ulo = to_u(c.lo), uhi = to_u(c.hi), min_step = 0.02 * (uhi - ulo);
+    // Values closer than min_step to one tried are not tried: the chi2 of a chaotic specimen is
+    // noisy (the base's realizations differ by several units), so near values tell nothing apart.
+    const double ulo = to_u(c.lo), uhi = to_u(c.hi), min_step = 0.05 * (uhi - ulo);
     struct Tried {
       double u, chi2;
       Scales scale;
@@ -424,48 +501,45 @@ private:
     // The trace's run at the probe is a value tried too.
     for (const auto& [effect, tr] : trace_runs_)
       if (effect == c.effect) tried.push_back({to_u(c.probe), tr.second.fit.value, tr.first, tr.second});
-    Scales scale;
+    // The scales at a new value start from those tried on either side, ln(scale) linear in u
+    // between them (the nearest one's beyond them): the compensation of an effect by E_c and the
+    // strengths grows with the effect.
+    auto warm_start = [&](double u) {
+      const Tried *below = nullptr, *above = nullptr;
+      for (const Tried& t : tried) {
+        if (t.u <= u && (!below || t.u > below->u)) below = &t;
+        if (t.u >= u && (!above || t.u < above->u)) above = &t;
+      }
+      if (!below || !above || above->u == below->u) return (below ? below : above)->scale;
+      const double w = (u - below->u) / (above->u - below->u);
+      auto mix = [w](double x, double y) { return std::exp((1.0 - w) * std::log(x) + w * std::log(y)); };
+      return Scales{mix(below->scale.E, above->scale.E), mix(below->scale.strength, above->scale.strength)};
+    };
     auto try_u = [&](double u) {
       u = std::clamp(u, ulo, uhi);
       for (const Tried& t : tried)
         if (std::abs(t.u - u) < 0.5 * min_step) return false;
-      // Start from the strength scale of the nearest value tried.
-      double best_d = INFINITY;
-      for (const Tried& t : tried)
-        if (std::abs(t.u - u) < best_d) {
-          best_d = std::abs(t.u - u);
-          scale = t.scale;
-        }
-      LoopRun r = at_value("add", c, from_u(u), scale);
+      Scales scale = warm_start(u);
+      LoopRun r = at_value("add", c, from_u(u), scale, 2);
       tried.push_back({u, r.fit.value, scale, std::move(r)});
       return true;
     };
     // First value: where the trace's projection puts it (amplitude a of the probe's signature,
-    // linear in the parameter for a first guess), then parabolic steps through the best three.
+    // linear in the parameter for a first guess); then next_search_values.
     const double a = std::max(sc.projection.amplitude, 0.05);
     const double u_probe = to_u(c.probe), u_start = c.log_scale ? u_probe + std::log(a) : ulo + a * (u_probe - ulo);
     try_u(u_start);
     for (int k = 1; k < s_.fit_evaluations; ++k) {
-      std::vector<const Tried*> best;
-      for (const Tried& t : tried) best.push_back(&t);
-      std::sort(best.begin(), best.end(), [](const Tried* x, const Tried* y) { return x->chi2 < y->chi2; });
-      double next = NAN;
-      if (best.size() >= 3) {
-        const double x0 = best[0]->u, x1 = best[1]->u, x2 = best[2]->u;
-        const double f0 = best[0]->chi2, f1 = best[1]->chi2, f2 = best[2]->chi2;
-        const double den = (x1 - x0) * (f1 - f2) - (x1 - x2) * (f1 - f0);
-        const double num = (x1 - x0) * (x1 - x0) * (f1 - f2) - (x1 - x2) * (x1 - x2) * (f1 - f0);
-        if (std::abs(den) > 0.0) next = x1 - 0.5 * num / den;
-        // A vertex that is a maximum, or far outside the points tried, is replaced by a step.
-        const double span = std::max({x0, x1, x2}) - std::min({x0, x1, x2});
-        if (!std::isfinite(next) || std::abs(next - x0) > 2.0 * span) next = NAN;
-      }
-      if (!std::isfinite(next)) {
-        // Step from the best point away from the second best, by the distance between them.
-        const double step = best.size() >= 2 ? best[0]->u - best[1]->u : 0.25 * (uhi - ulo);
-        next = best[0]->u + (std::abs(step) > min_step ? step : (step >= 0 ? min_step : -min_step));
-      }
-      if (!try_u(next) && !try_u(best[0]->u + min_step) && !try_u(best[0]->u - min_step)) break;
+      std::vector<std::pair<double, double>> points;
+      for (const Tried& t : tried) points.emplace_back(t.u, t.chi2);
+      const std::vector<double> next = next_search_values(points, ulo, uhi, min_step);
+      bool done = false;
+      for (double u : next)
+        if (try_u(u)) {
+          done = true;
+          break;
+        }
+      if (!done) break;
     }
     const auto best = std::min_element(tried.begin(), tried.end(), [](const Tried& x, const Tried& y) { return x.chi2 < y.chi2; });
     CandidateFit f;
@@ -494,6 +568,29 @@ private:
     return f;
   }
 
+  // Whether the residual an accepted candidate leaves is noise, asked with its own noise: the
+  // scatter of three more realizations at its fitted value with the selected run (an effect can
+  // change the model's chaos: 30% of the bonds open doubles the pre-peak scatter and triples the
+  // gauge E's, /tmp/s17/truth03). Its acceptance against the base stays judged with the base's
+  // scatter, the same for both, so a noisier model gains nothing there.
+  void own_scatter(CandidateFit& f) {
+    const EffectCandidate& c = effect_candidate(f.effect);
+    const dem::Parameters p = with_effect(scaled({f.E_scale, f.strength_scale}), c, f.value, specimen_E_);
+    std::vector<LoopRun> runs = realizations("add", c.effect + " " + fmt(f.value) + " ", p, f.run);
+    // The gauge E's variance has the three degrees of freedom of one test's four values, and its
+    // estimate swings widely (case03 of /tmp/blind/run9: sd 53% at the fitted base, 0.3% at the
+    // fitted microcracks): pooled with the base's (equal degrees of freedom), the same gauge.
+    Noise own = scatter_of(runs);
+    if (std::isfinite(own.gauge_log_var) && std::isfinite(noise_.gauge_log_var))
+      own.gauge_log_var = 0.5 * (own.gauge_log_var + noise_.gauge_log_var);
+    f.own_scatter_chi2.clear();
+    for (LoopRun& r : runs) {
+      score(r, own);
+      f.own_scatter_chi2.push_back(r.all.value);
+    }
+    f.within_noise = f.own_scatter_chi2.front() <= chi_square_95(runs.front().all.segments);
+  }
+
   void add() {
     const int n = o_.base.all.segments;
     for (const CandidateScore& sc : o_.ranking) {
@@ -504,6 +601,7 @@ private:
       const Scales k{f.E_scale, f.strength_scale};
       if (k.E != 1.0 || k.strength != 1.0) null.push_back(run("add", "base" + scales_label(k), scaled(k)));
       judge_candidate(f, null, n, !held_.empty());
+      if (f.accepted) own_scatter(f);
       const bool sufficient = f.accepted && f.within_noise;
       o_.fits.push_back(std::move(f));
       if (sufficient && s_.stop_at_first_sufficient) break;
@@ -535,11 +633,11 @@ private:
   std::vector<std::size_t> held_;     // positions in scored_ held out from the add step's fits
   std::vector<double> pressures_;
   bool gauge_ = false, E_from_gauge_ = false;
-  double specimen_E_ = 0.0, E_scatter_ = 0.0, E_mean_start_ = 0.0;
+  double specimen_E_ = 0.0;
+  Noise noise_;  // the model's scatter at the fitted base
+  std::vector<CurveModulus> measured_modulus_;  // per scored test, over its linear segment
   std::vector<LoopRun> realizations_;  // the base's, at the fitted base (the first is o_.base)
   std::vector<std::pair<std::string, std::pair<Scales, LoopRun>>> trace_runs_;  // effect: its run at the probe
-  std::vector<std::vector<double>> model_var_;  // per scored test, per measured point (Pa^2)
-  std::vector<double> peak_var_;                // per scored test (Pa^2)
   double run_time_ = 0.0;
   int fresh_ = 0;
   LoopOutcome o_;
@@ -547,6 +645,49 @@ private:
 };
 
 }  // namespace
+
+std::vector<double> next_search_values(const std::vector<std::pair<double, double>>& tried, double ulo, double uhi,
+                                       double min_step) {
+  if (tried.empty()) throw std::invalid_argument("next_search_values: nothing tried");
+  std::vector<std::pair<double, double>> by_u = tried;
+  std::sort(by_u.begin(), by_u.end());
+  std::size_t ib = 0;
+  for (std::size_t i = 1; i < by_u.size(); ++i)
+    if (by_u[i].second < by_u[ib].second) ib = i;
+  const double ub = by_u[ib].first;
+  std::vector<double> next;
+  const bool at_low = ib == 0 && ub > ulo + 0.5 * min_step;
+  const bool at_high = ib + 1 == by_u.size() && ub < uhi - 0.5 * min_step;
+  if (by_u.size() < 2) {
+    next.push_back(ub + (ub - ulo > uhi - ub ? -1.0 : 1.0) * 0.25 * (uhi - ulo));
+  } else if (at_low || at_high) {
+    const double d = at_low ? by_u[1].first - ub : ub - by_u[ib - 1].first, span = by_u.back().first - by_u.front().first;
+    next.push_back(ub + (at_low ? -1.0 : 1.0) * std::max({d, min_step, 0.5 * span}));
+  } else {
+    // Bracketed, or the best at a bound of the range with one neighbour (refined towards it).
+    const double ul = ib > 0 ? by_u[ib - 1].first : ub, ur = ib + 1 < by_u.size() ? by_u[ib + 1].first : ub;
+    if (ib > 0 && ib + 1 < by_u.size()) {
+      const double x0 = ul, x1 = ub, x2 = ur;
+      const double f0 = by_u[ib - 1].second, f1 = by_u[ib].second, f2 = by_u[ib + 1].second;
+      const double den = (x1 - x0) * (f1 - f2) - (x1 - x2) * (f1 - f0);
+      const double num = (x1 - x0) * (x1 - x0) * (f1 - f2) - (x1 - x2) * (x1 - x2) * (f1 - f0);
+      if (den != 0.0) {
+        const double v = x1 - 0.5 * num / den;
+        if (v > x0 && v < x2) next.push_back(v);
+      }
+    }
+    const double mid_l = 0.5 * (ul + ub), mid_r = 0.5 * (ub + ur);
+    if (ub - ul >= ur - ub) {
+      next.push_back(mid_l);
+      next.push_back(mid_r);
+    } else {
+      next.push_back(mid_r);
+      next.push_back(mid_l);
+    }
+  }
+  for (double& u : next) u = std::clamp(u, ulo, uhi);
+  return next;
+}
 
 void judge_candidate(CandidateFit& f, const std::vector<LoopRun>& null, int segments, bool has_held_out) {
   if (null.empty()) throw std::invalid_argument("judge_candidate: no null run");

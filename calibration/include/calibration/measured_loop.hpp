@@ -4,20 +4,22 @@
 // earns its place. `verify --suite measured` runs it and writes the report.
 //
 // 1. Fit. The base model's two scales, each by the rule the model obeys exactly or nearly so:
-//    E_c by E_target / E_model (every stiffness is proportional to E_c at fixed K_s/K_n, Eqs. 7-8),
-//    against the laboratory E when the dataset gives one (read by the unconfined test's internal
-//    gauges, the ISRM average over 40-60% of the peak) and else against the curves' own modulus in
-//    the dataset's strain measure; the bond strengths c and T together by the mean ratio of
+//    E_c by the moduli's evidence (every stiffness is proportional to E_c at fixed K_s/K_n, Eqs.
+//    7-8): the laboratory E when the dataset gives one (the unconfined test's gauges, ISRM average
+//    over 40-60% of the peak) against the computed gauge E, and every curve's slope over its linear
+//    segment against the computed curve's, each weighted by its variance
+//    (calibration/modulus_evidence.hpp); the bond strengths c and T together by the mean ratio of
 //    measured to computed peaks (a bond fails at a force, Eqs. 4-5: scaling both strengths scales
 //    the peak). phi and K_s/K_n stay the input's: their misfit is part of the residual. At most
-//    two rescales, each by at most 2x and kept only if it lowers chi2 (E and the peaks scatter
-//    between realizations: the first step uses the mean E of the four below).
+//    two rescales, each by at most 2x and kept only if it lowers chi2 (the moduli and the peaks
+//    scatter between realizations: the first step reads the mean of the four below).
 //    Before the fit, the model's own scatter at the start: three more realizations under changes
 //    of the bond strengths (x 1 +- 0.001, 1.002) that no measurement resolves; a 300-sphere
 //    specimen is chaotic (a 0.6% change moved one peak by 10%), so this scatter, pooled over the
 //    tests and counted for both specimens (calibration/model_scatter.hpp), is part of every
 //    point's variance, and the fit moves a scale only when the mismatch exceeds it. When the fit
 //    moved the scales, three more realizations at the fitted base measure the scatter there.
+//    The laboratory E is one more term of chi2: ln(E_lab / gauge E) over the two specimens' scatter.
 // 2. Residual: calibration/curve_residual.hpp, per test and segment, against the stated
 //    uncertainty and the model's scatter; significant when chi2 lies above its 95% point for that
 //    many segments.
@@ -26,16 +28,20 @@
 //    absorbed by E_c and the strengths in any fit of the base: its signature is what is left); its
 //    signature is what it changes per segment, and it scores by the fraction of the residual's
 //    structure it explains (calibration::project), 0 when it pushes the wrong way.
-// 4. Add: the best `candidates_to_fit` fitted one at a time (a 1-D search on the fit tests, the
-//    scales re-fitted at each value as in the trace); judged by
+// 4. Add: the best `candidates_to_fit` fitted one at a time: a 1-D search on the fit tests that
+//    brackets the least chi2 before it refines it, the scales at each value started from those of
+//    the values tried beside it and re-fitted by up to two steps of the rule of step 1 (the joint
+//    fit of the effect with the base where they interact); judged by
 //    the Bayesian information criterion over segments, chi2 + k ln n (the segment is the
 //    observation: residuals along a curve are correlated), and by the held-out tests (every second
 //    confinement, never used to choose the value), both against the base at its fairest (the
 //    best of its realizations at the fitted base and of the base at the candidate's scales: a
 //    search that keeps the best of its values keeps the best of as many realizations, and a
-//    candidate must not win by the extra re-fit of the scales alone). A candidate is attributed
-//    only when it lowers the BIC, does not worsen the held-out tests, and leaves a residual the noise explains;
-//    otherwise the loop says "unexplained" and shows the best partial candidate.
+//    candidate must not win by the extra re-fit of the scales alone), all with the base's scatter.
+//    A candidate is attributed only when it lowers the BIC, does not worsen the held-out tests, and
+//    leaves a residual its own noise explains (chi2 with the scatter of four realizations at its
+//    value below the 95% point: an effect can change the model's chaos); otherwise the loop says
+//    "unexplained" and shows the best partial candidate.
 // Every model run is a job of (parameters, packing, pressures) recorded in the history as it
 // finishes: a resumed loop replays the same decisions and runs only what is missing.
 #pragma once
@@ -49,6 +55,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace calibration {
@@ -80,7 +87,10 @@ struct LoopRun {
   std::string label;                 // what was run
   std::vector<EnvelopePoint> points;
   std::vector<CurveResidual> residual;  // per scored test, in the dataset's order
-  ChiSquare all, fit, held_out;
+  ChiSquare all, fit, held_out;     // the laboratory E's term in all and fit (when scored)
+  // ln(laboratory E / the unconfined test's gauge E) over its sd (NaN: no laboratory E, or before the
+  // model's scatter is known): one more term of chi2 (calibration/modulus_evidence.hpp).
+  double lab_modulus_z = NAN;
   double wall_s = 0.0;
   bool reused = false;               // read back from the history
 };
@@ -106,7 +116,10 @@ struct CandidateFit {
   double null_chi2 = 0.0, null_held_out_chi2 = 0.0;
   double bic = 0.0, delta_bic = 0.0; // chi2 + ln n against the null's chi2 (negative: better)
   bool held_out_better = false;
-  bool within_noise = false;         // chi2 below its 95% point
+  bool within_noise = false;         // chi2 below its 95% point (with its own scatter when accepted)
+  // An accepted candidate's chi2 with its own scatter (four realizations at its value, the
+  // selected run first): the residual it leaves is noise when the first is below its 95% point.
+  std::vector<double> own_scatter_chi2;
   bool accepted = false;
   std::vector<std::pair<double, double>> path;  // (value, chi2 on the fit tests)
 };
@@ -116,7 +129,7 @@ struct LoopOutcome {
   double uncertainty_stress = 0.0, uncertainty_strain = 0.0;  // as used (stated or assumed)
   bool uncertainty_stated = true;
   std::string strain_measure;        // platen | gauge
-  double E_target = 0.0;             // Pa, what the elastic fit matched
+  double E_target = 0.0;             // Pa, the laboratory E (else the lowest curve's, shown only)
   std::string E_target_source;
   dem::Parameters fitted;            // the base after step 1
   // The model's own scatter at the fitted base (four realizations there, pooled over tests:
@@ -125,7 +138,8 @@ struct LoopOutcome {
   // variance enters every point's (the measured specimen and the computed one).
   std::vector<double> scatter_relative_sd;
   std::vector<double> scatter_peak_sd;
-  double scatter_E_relative = 0.0;
+  double scatter_E_relative = NAN;        // of the unconfined gauge E (ln E's sd; NaN without a laboratory E)
+  double scatter_curve_E_relative = NAN;  // of a curve's slope, pooled over the tests
   std::vector<double> base_realization_chi2;  // of the realizations at the fitted base
   LoopRun base;
   double chi2_95 = 0.0;              // for the base's segments
@@ -139,6 +153,17 @@ struct LoopOutcome {
   int runs = 0, reused = 0;
   double wall_s = 0.0;
 };
+
+// The add step's next value of a candidate's parameter, from the values tried (u, chi2 on the fit
+// tests; u the search coordinate: the parameter, or its log), in [ulo, uhi], in order of preference
+// (the caller tries the first not within min_step / 2 of one tried). While the least chi2 lies at an
+// end of the values tried, a step outward by the larger of its distance to the next, min_step and
+// half the span tried (the bracket grows geometrically: a parabola through noisy points on one side
+// of a minimum extrapolates their noise); once bracketed, the vertex of the parabola through the
+// best and its two neighbours when it lies between them, then the middles of the wider and of the
+// narrower interval beside the best (at a bound of the range: the middle towards its neighbour).
+std::vector<double> next_search_values(const std::vector<std::pair<double, double>>& tried, double ulo, double uhi,
+                                       double min_step);
 
 // The add step's judgement of a fitted candidate `f` (its run at the fitted value; one parameter
 // more than the base) against `null`, the base's runs it must beat (its realizations at the fitted

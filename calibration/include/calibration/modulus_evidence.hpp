@@ -1,0 +1,58 @@
+// What the data say about the model's E_c scale (the measured-data loop, issue 13: step 1 and every
+// re-fit of the base's scales in steps 3 and 4).
+//
+// Two kinds of measurement read a modulus: the laboratory E (the unconfined test's gauges, the
+// ISRM average over 40-60% of the peak; when the dataset gives one) and every curve's own slope in
+// the dataset's strain measure. Each gives a reading of ln(measured / computed) with a variance:
+// the measurement's own (a slope's standard error from its regression; a laboratory E states none,
+// so 0) plus the model's scatter of that modulus between realizations, counted for both specimens
+// (calibration/model_scatter.hpp). Every stiffness of the model is proportional to E_c at fixed
+// K_s/K_n (Eqs. 7-8), so each reading is an estimate of ln(E_c scale); their inverse-variance mean
+// is the step and its sd says whether the step is resolved.
+//
+// Which readings: the laboratory E whenever the dataset gives one; the curves' slopes when they are
+// read by gauges on the specimen, or when there is no laboratory E. Curves read from the ram carry
+// the machine and the specimen's ends as well: beside a gauge reading their slope is no evidence on
+// E_c alone, and weighted in they let E_c absorb a machine compliance (named at 0.18 for a planted
+// 0.5 with E_c x2, /tmp/blind/run7 case02). The price: on a specimen of a few hundred spheres the
+// unconfined gauge E scatters heavily between realizations (63 to 195 GPa at one parameter set
+// with 30% of the bonds open, /tmp/blind/run5 case03), and a single run's reading then resolves
+// no step. The laboratory E is the only reading of the specimen's own strain where the curves are
+// read from the ram (compliance is told from a soft E_c by it), so it also enters the loop's chi2
+// as one more observation.
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+namespace calibration {
+
+// A curve's modulus: the least-squares slope of sigma_1 against strain over the points of its rise
+// to the peak whose deviator q = sigma_1 - p lies in [lo, hi] of `q_peak` (NaN: the curve's own
+// peak deviator; a computed curve is read over the measured one's stress range), and the slope's
+// standard error relative to it (NaN with fewer than three points).
+struct CurveModulus {
+  double E = NAN;            // Pa
+  double relative_se = NAN;  // sd(E) / E from the regression's residuals
+};
+CurveModulus curve_modulus(const std::vector<double>& strain, const std::vector<double>& sigma_1, double p,
+                           double lo = 0.4, double hi = 0.6, double q_peak = NAN);
+
+// One reading of ln(E measured / E computed) and its variance (non-finite readings are skipped).
+struct ModulusReading {
+  double log_ratio = NAN;
+  double variance = NAN;
+};
+// The readings' inverse-variance mean and its sd; {0, inf} when no reading is usable.
+struct ModulusStep {
+  double log_step = 0.0;
+  double sd = INFINITY;
+};
+ModulusStep combine_modulus_readings(const std::vector<ModulusReading>& readings);
+
+// The sample variance of ln v over the finite positive values (NaN with fewer than two): the
+// relative scatter of a modulus between realizations, symmetric for a quantity that is positive and
+// heavy-tailed.
+double log_variance(const std::vector<double>& v);
+
+}  // namespace calibration

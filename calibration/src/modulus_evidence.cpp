@@ -1,0 +1,69 @@
+#include "calibration/modulus_evidence.hpp"
+
+#include "calibration/model_scatter.hpp"
+
+#include <algorithm>
+
+namespace calibration {
+
+CurveModulus curve_modulus(const std::vector<double>& strain, const std::vector<double>& sigma_1, double p, double lo,
+                           double hi, double q_peak) {
+  CurveModulus m;
+  if (sigma_1.empty()) return m;
+  const std::size_t i_peak =
+      static_cast<std::size_t>(std::max_element(sigma_1.begin(), sigma_1.end()) - sigma_1.begin());
+  if (!std::isfinite(q_peak)) q_peak = sigma_1[i_peak] - p;
+  std::vector<double> x, y;
+  for (std::size_t i = 0; i < i_peak; ++i) {
+    const double q = sigma_1[i] - p;
+    if (q >= lo * q_peak && q <= hi * q_peak) {
+      x.push_back(strain[i]);
+      y.push_back(sigma_1[i]);
+    }
+  }
+  const std::size_t n = x.size();
+  if (n < 2) return m;
+  double mx = 0.0, my = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mx += x[i];
+    my += y[i];
+  }
+  mx /= static_cast<double>(n);
+  my /= static_cast<double>(n);
+  double sxx = 0.0, sxy = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxx += (x[i] - mx) * (x[i] - mx);
+    sxy += (x[i] - mx) * (y[i] - my);
+  }
+  if (!(sxx > 0.0)) return m;
+  m.E = sxy / sxx;
+  if (n >= 3) {
+    double sse = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = y[i] - (my + m.E * (x[i] - mx));
+      sse += e * e;
+    }
+    m.relative_se = std::sqrt(sse / static_cast<double>(n - 2) / sxx) / std::abs(m.E);
+  }
+  return m;
+}
+
+ModulusStep combine_modulus_readings(const std::vector<ModulusReading>& readings) {
+  double w_sum = 0.0, wx_sum = 0.0;
+  for (const ModulusReading& r : readings) {
+    if (!std::isfinite(r.log_ratio) || !(r.variance > 0.0) || !std::isfinite(r.variance)) continue;
+    w_sum += 1.0 / r.variance;
+    wx_sum += r.log_ratio / r.variance;
+  }
+  if (!(w_sum > 0.0)) return {};
+  return {wx_sum / w_sum, std::sqrt(1.0 / w_sum)};
+}
+
+double log_variance(const std::vector<double>& v) {
+  std::vector<double> l;
+  for (double x : v)
+    if (std::isfinite(x) && x > 0.0) l.push_back(std::log(x));
+  return sample_moments(l).variance;
+}
+
+}  // namespace calibration
