@@ -241,8 +241,10 @@ private:
     // The laboratory E is one more observation, of the unconfined test (never held out): its
     // reading against the gauge E over its sd, the two specimens' scatter (modulus_evidence.hpp).
     r.lab_modulus_z = NAN;
-    if (E_from_gauge_ && std::isfinite(noise.gauge_log_var) && noise.gauge_log_var > 0.0) {
-      r.lab_modulus_z = std::log(o_.E_target / r.points.front().E_gauge) / std::sqrt(specimens_in_residual * noise.gauge_log_var);
+    // (A run whose gauge read no modulus, E_gauge NaN or 0, has no such term.)
+    const double E_gauge = r.points.front().E_gauge;
+    if (E_from_gauge_ && std::isfinite(noise.gauge_log_var) && noise.gauge_log_var > 0.0 && std::isfinite(E_gauge) && E_gauge > 0.0) {
+      r.lab_modulus_z = std::log(o_.E_target / E_gauge) / std::sqrt(specimens_in_residual * noise.gauge_log_var);
       for (ChiSquare* c : {&r.all, &r.fit}) {
         c->value += r.lab_modulus_z * r.lab_modulus_z;
         ++c->segments;
