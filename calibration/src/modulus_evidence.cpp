@@ -1,6 +1,7 @@
 #include "calibration/modulus_evidence.hpp"
 
 #include "calibration/model_scatter.hpp"
+#include "dem/measurement.hpp"
 
 #include <algorithm>
 
@@ -21,30 +22,10 @@ CurveModulus curve_modulus(const std::vector<double>& strain, const std::vector<
       y.push_back(sigma_1[i]);
     }
   }
-  const std::size_t n = x.size();
-  if (n < 2) return m;
-  double mx = 0.0, my = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    mx += x[i];
-    my += y[i];
-  }
-  mx /= static_cast<double>(n);
-  my /= static_cast<double>(n);
-  double sxx = 0.0, sxy = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    sxx += (x[i] - mx) * (x[i] - mx);
-    sxy += (x[i] - mx) * (y[i] - my);
-  }
-  if (!(sxx > 0.0)) return m;
-  m.E = sxy / sxx;
-  if (n >= 3) {
-    double sse = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double e = y[i] - (my + m.E * (x[i] - mx));
-      sse += e * e;
-    }
-    m.relative_se = std::sqrt(sse / static_cast<double>(n - 2) / sxx) / std::abs(m.E);
-  }
+  const dem::LeastSquaresLine line = dem::least_squares_line(x, y);
+  if (!line.valid) return m;
+  m.E = line.slope;
+  m.relative_se = line.slope_se / std::abs(m.E);
   return m;
 }
 

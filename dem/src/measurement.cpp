@@ -75,9 +75,10 @@ double gauge_axial_strain(const Particles& s, const AxialGauge& g) {
   return (mean_uz(g.lower) - mean_uz(g.upper)) / g.length;
 }
 
-double least_squares_slope(const std::vector<double>& x, const std::vector<double>& y) {
+LeastSquaresLine least_squares_line(const std::vector<double>& x, const std::vector<double>& y) {
+  LeastSquaresLine l;
   const std::size_t n = x.size();
-  if (n < 2) return 0.0;
+  if (n < 2) return l;
   double mx = 0.0, my = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     mx += x[i];
@@ -90,7 +91,22 @@ double least_squares_slope(const std::vector<double>& x, const std::vector<doubl
     sxy += (x[i] - mx) * (y[i] - my);
     sxx += (x[i] - mx) * (x[i] - mx);
   }
-  return sxx > 0.0 ? sxy / sxx : 0.0;
+  if (!(sxx > 0.0)) return l;
+  l.slope = sxy / sxx;
+  l.valid = true;
+  if (n >= 3) {
+    double sse = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = y[i] - (my + l.slope * (x[i] - mx));
+      sse += e * e;
+    }
+    l.slope_se = std::sqrt(sse / static_cast<double>(n - 2) / sxx);
+  }
+  return l;
+}
+
+double least_squares_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  return least_squares_line(x, y).slope;
 }
 
 namespace {

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -73,7 +74,17 @@ struct MacroProperties {
 
 MacroProperties macro_properties(const std::vector<StressStrainPoint>& curve);
 
-// Least-squares slope of y against x.
+// Least-squares line of y against x: its slope and the slope's standard error from the residuals,
+// sqrt(sse / (n - 2) / sxx) (NaN with fewer than three points). `valid` is false with fewer than two
+// points or no spread in x (slope 0 then).
+struct LeastSquaresLine {
+  double slope = 0.0;
+  double slope_se = NAN;
+  bool valid = false;
+};
+LeastSquaresLine least_squares_line(const std::vector<double>& x, const std::vector<double>& y);
+
+// Least-squares slope of y against x (0 when least_squares_line is not valid).
 double least_squares_slope(const std::vector<double>& x, const std::vector<double>& y);
 
 // Average (Love-Weber) stress tensor, tension positive, of the contacts whose spheres both satisfy
