@@ -1,6 +1,7 @@
 #include "dem/contact_list.hpp"
 
 #include <algorithm>
+#include <type_traits>
 
 namespace dem {
 
@@ -27,10 +28,12 @@ void ContactList::add(const ContactParameters& p, const Particles& s, std::int32
   state.push_back(st);
   shear_displacement.push_back(Vec3::Zero());
   normal.push_back((s.position[j] - s.position[i]).normalized());
-  bending_stiffness.push_back(0.0);
-  twisting_stiffness.push_back(0.0);
-  rim_moment_factor.push_back(0.0);
-  bond_moment.push_back(Vec3::Zero());
+  if (bond_moment_springs) {
+    bending_stiffness.push_back(0.0);
+    twisting_stiffness.push_back(0.0);
+    rim_moment_factor.push_back(0.0);
+    bond_moment.push_back(Vec3::Zero());
+  }
   force_on_b.push_back(Vec3::Zero());
   moment_direction.push_back(Vec3::Zero());
   arm_a.push_back(0.0);
@@ -39,9 +42,12 @@ void ContactList::add(const ContactParameters& p, const Particles& s, std::int32
   failure.push_back(FailureMode::none);
 }
 
-void ContactList::add_copy(const ContactList& o, std::size_t k) {
-  for_each_field_pair(*this, o, [k](auto& to, const auto& from) { to.push_back(from[k]); });
-  failure.back() = FailureMode::none;  // a failure is an event of the step it happened in
+void ContactList::enable_bond_moments() {
+  bond_moment_springs = true;
+  bending_stiffness.assign(size(), 0.0);
+  twisting_stiffness.assign(size(), 0.0);
+  rim_moment_factor.assign(size(), 0.0);
+  bond_moment.assign(size(), Vec3::Zero());
 }
 
 std::size_t ContactList::count(BondState s) const {
@@ -59,28 +65,41 @@ ContactList bond_within_interaction_range(const ContactParameters& p, const Part
   return c;
 }
 
-ContactList merge_neighbours(const ContactList& old, const std::vector<PairIndex>& pairs,
-                             const ContactParameters& p, const Particles& s) {
-  ContactList out;
-  out.reserve(std::max(old.size(), pairs.size()) + 16);
+void merge_neighbours(ContactList& list, const std::vector<PairIndex>& pairs, const ContactParameters& p,
+                      const Particles& s) {
+  // Where each contact of the merged list comes from: k >= 0 is contact k of the list, -1 - m the
+  // m-th newcomer. The fields are then rebuilt one at a time, so the rebuild costs one field and
+  // this plan beyond the list, not a second list (issue 14: that copy was the memory peak).
+  ContactList newcomers;
+  newcomers.bond_moment_springs = list.bond_moment_springs;
+  std::vector<std::int64_t> source;
+  source.reserve(std::max(list.size(), pairs.size()) + 16);
   std::size_t i = 0, k = 0;
-  while (i < old.size() || k < pairs.size()) {
+  while (i < list.size() || k < pairs.size()) {
     const bool take_old =
         k == pairs.size() ||
-        (i < old.size() && (old.a[i] < pairs[k].a || (old.a[i] == pairs[k].a && old.b[i] <= pairs[k].b)));
+        (i < list.size() && (list.a[i] < pairs[k].a || (list.a[i] == pairs[k].a && list.b[i] <= pairs[k].b)));
     if (take_old) {
-      const bool same = k < pairs.size() && old.a[i] == pairs[k].a && old.b[i] == pairs[k].b;
+      const bool same = k < pairs.size() && list.a[i] == pairs[k].a && list.b[i] == pairs[k].b;
       // An existing contact survives if it is still a neighbour pair or still carries force.
-      if (same || old.state[i] != BondState::separated) out.add_copy(old, i);
+      if (same || list.state[i] != BondState::separated) source.push_back(static_cast<std::int64_t>(i));
       if (same) ++k;
       ++i;
     } else {
       const PairIndex pr = pairs[k++];
       const double d_new = new_contact_equilibrium_distance(p, s.radius[pr.a], s.radius[pr.b]);
-      out.add(p, s, pr.a, pr.b, d_new, BondState::separated);
+      source.push_back(-1 - static_cast<std::int64_t>(newcomers.size()));
+      newcomers.add(p, s, pr.a, pr.b, d_new, BondState::separated);
     }
   }
-  return out;
+  ContactList::for_each_field_pair(list, newcomers, [&source](auto& field, const auto& fresh) {
+    std::remove_reference_t<decltype(field)> merged;
+    merged.reserve(source.size());
+    for (const std::int64_t e : source) merged.push_back(e >= 0 ? field[e] : fresh[-1 - e]);
+    field.swap(merged);
+  });
+  // A failure is an event of the step it happened in.
+  std::fill(list.failure.begin(), list.failure.end(), FailureMode::none);
 }
 
 }  // namespace dem

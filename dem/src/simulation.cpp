@@ -61,7 +61,7 @@ void Simulation::refresh_neighbours() {
                            ? cp.interaction_range
                            : 1.0;
   const std::vector<PairIndex> pairs = find_pairs(particles_.position, particles_.radius, reach, skin_);
-  contacts_ = merge_neighbours(contacts_, pairs, cp, particles_);
+  merge_neighbours(contacts_, pairs, cp, particles_);
   for (Wall& w : walls_) w.find_candidates(particles_, skin_);
   build_adjacency();
   position_at_rebuild_ = particles_.position;
@@ -74,7 +74,7 @@ void Simulation::refresh_neighbours() {
 void Simulation::find_bond_moments() {
   const ContactList& c = contacts_;
   bond_moments_ = false;
-  for (std::size_t k = 0; k < c.size() && !bond_moments_; ++k)
+  for (std::size_t k = 0; c.bond_moment_springs && k < c.size() && !bond_moments_; ++k)
     bond_moments_ = c.bending_stiffness[k] > 0.0 || c.twisting_stiffness[k] > 0.0;
 }
 
@@ -201,9 +201,11 @@ void Simulation::compute_contact_forces() {
         released = released_contact(cp, s.radius[ia], s.radius[ib]);
         release = std::max(c.equilibrium_distance[k], released.equilibrium_distance);
       }
+      Vec3 no_bond_moment = Vec3::Zero();  // a list without the bond-moment fields
       const ContactForce f = apply_contact_law(
           ContactStateRef{c.state[k], c.shear_displacement[k], c.equilibrium_distance[k], c.cohesion_force[k],
-                          c.tan_phi[k], c.kn[k], c.ks[k], c.tensile_force_limit[k], c.bond_moment[k]},
+                          c.tan_phi[k], c.kn[k], c.ks[k], c.tensile_force_limit[k],
+                          c.bond_moment_springs ? c.bond_moment[k] : no_bond_moment},
           g, tan_phi_r, released, release, cn, cs, v_rel, rim);
       c.force_on_b[k] = f.force_on_b;
       c.moment_direction[k] = g.normal.cross(f.shear_force_on_a);

@@ -23,7 +23,10 @@ struct ContactList {
   std::vector<BondState> state;
   std::vector<Vec3> shear_displacement;      // u_s, on the current contact plane
   std::vector<Vec3> normal;                  // contact normal at the last evaluation
-  // Bond moments (effect bond_moments; all zero in the paper's model, set when a bond is born).
+  // Bond moments (effect bond_moments, off in the paper's model): these four fields exist, sized
+  // with the list, only once enable_bond_moments() was called (when a bond is born); otherwise they
+  // stay empty, which keeps 48 bytes a contact out of memory (issue 14).
+  bool bond_moment_springs = false;
   std::vector<double> bending_stiffness;     // k_b, N m/rad
   std::vector<double> twisting_stiffness;    // k_t, N m/rad
   std::vector<double> rim_moment_factor;     // moment-contribution factor / r_c, 1/m (BondRimLoad)
@@ -37,36 +40,42 @@ struct ContactList {
   std::vector<FailureMode> failure;          // failure in the last step
 
   // Every per-contact field, in checkpoint order: clear, reserve, copy and the checkpoint derive
-  // from this one list, so a new field is declared in the struct and here, nowhere else.
+  // from these lists, so a new field is declared in the struct and here, nowhere else.
   static constexpr auto fields() {
     return std::make_tuple(&ContactList::a, &ContactList::b, &ContactList::equilibrium_distance, &ContactList::kn,
                            &ContactList::ks, &ContactList::tensile_force_limit, &ContactList::cohesion_force,
                            &ContactList::tan_phi, &ContactList::point_fraction, &ContactList::state,
-                           &ContactList::shear_displacement, &ContactList::normal,
-                           &ContactList::bending_stiffness, &ContactList::twisting_stiffness,
-                           &ContactList::rim_moment_factor, &ContactList::bond_moment, &ContactList::force_on_b,
+                           &ContactList::shear_displacement, &ContactList::normal, &ContactList::force_on_b,
                            &ContactList::moment_direction, &ContactList::arm_a, &ContactList::arm_b,
                            &ContactList::normal_force, &ContactList::failure);
   }
-  // f(field) for each per-contact vector of `list` (a ContactList, const or not).
+  static constexpr auto bond_moment_fields() {
+    return std::make_tuple(&ContactList::bending_stiffness, &ContactList::twisting_stiffness,
+                           &ContactList::rim_moment_factor, &ContactList::bond_moment);
+  }
+  // f(field) for each per-contact vector of `list` (a ContactList, const or not) that is in use.
   template <class List, class F>
   static void for_each_field(List& list, F&& f) {
     std::apply([&](auto... field) { (f(list.*field), ...); }, fields());
+    if (list.bond_moment_springs) std::apply([&](auto... field) { (f(list.*field), ...); }, bond_moment_fields());
   }
-  // f(field of `to`, same field of `from`) for each per-contact vector.
+  // f(field of `to`, same field of `from`) for each per-contact vector in use (both lists must
+  // agree on bond_moment_springs).
   template <class F>
   static void for_each_field_pair(ContactList& to, const ContactList& from, F&& f) {
     std::apply([&](auto... field) { (f(to.*field, from.*field), ...); }, fields());
+    if (to.bond_moment_springs)
+      std::apply([&](auto... field) { (f(to.*field, from.*field), ...); }, bond_moment_fields());
   }
 
+  // Sizes the bond-moment fields with the list, all zero (no spring yet).
+  void enable_bond_moments();
   std::size_t size() const { return a.size(); }
   void clear();
   void reserve(std::size_t n);
   // Appends a contact whose properties follow from the contact parameters and its state.
   void add(const ContactParameters& p, const Particles& s, std::int32_t i, std::int32_t j,
            double equilibrium_distance, BondState state);
-  // Appends contact k of another list with its whole history.
-  void add_copy(const ContactList& other, std::size_t k);
   std::size_t count(BondState s) const;
 };
 
@@ -74,9 +83,10 @@ struct ContactList {
 // distance, which makes the packed state the zero-stress state.
 ContactList bond_within_interaction_range(const ContactParameters& p, const Particles& s);
 
-// Rebuilds the Verlet list: keeps every existing contact's history, drops separated pairs that are
-// now out of reach, and adds the new neighbour pairs as separated candidates.
-ContactList merge_neighbours(const ContactList& old, const std::vector<PairIndex>& pairs,
-                             const ContactParameters& p, const Particles& s);
+// Rebuilds the Verlet list in place: keeps every existing contact's history, drops separated pairs
+// that are now out of reach, and adds the new neighbour pairs (sorted by (a, b)) as separated
+// candidates. The list stays sorted by (a, b).
+void merge_neighbours(ContactList& list, const std::vector<PairIndex>& pairs, const ContactParameters& p,
+                      const Particles& s);
 
 }  // namespace dem

@@ -47,6 +47,7 @@ public:
   void on_bonded(const EffectSettings& s, const Parameters&, const Particles& p, ContactList& c) const override {
     const double beta_b = s["bending_stiffness_factor"], beta_t = s["twisting_stiffness_factor"];
     const double contribution = s["moment_contribution"];
+    c.enable_bond_moments();
     for (std::size_t k = 0; k < c.size(); ++k) {
       if (c.state[k] != BondState::bonded) continue;
       const double d2 = c.equilibrium_distance[k] * c.equilibrium_distance[k];

@@ -1,0 +1,98 @@
+// The contact list: the Verlet-list rebuild (merge_neighbours, in place) keeps every surviving
+// contact's whole history, drops idle pairs out of reach, adds newcomers with the properties of
+// their birth, and keeps the (a, b) order; the bond-moment fields exist only when switched on.
+#include "dem/contact_list.hpp"
+#include "dem/neighbor_search.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace dem;
+
+namespace {
+
+// Five spheres of radius 1 mm on the x axis, 2 mm apart.
+Particles row_of_spheres() {
+  Particles s;
+  s.resize(5);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    s.position[i] = Vec3(2e-3 * static_cast<double>(i), 0.0, 0.0);
+    s.radius[i] = 1e-3;
+  }
+  s.set_masses(2650, 1);
+  return s;
+}
+
+// (0, 1) bonded with a shear history, (0, 2) an idle pair, (1, 2) broken and carrying force,
+// (3, 4) bonded.
+ContactList four_contacts(const ContactParameters& p, const Particles& s) {
+  ContactList c;
+  c.add(p, s, 0, 1, 2e-3, BondState::bonded);
+  c.add(p, s, 0, 2, 4.4e-3, BondState::separated);
+  c.add(p, s, 1, 2, 2e-3, BondState::residual);
+  c.add(p, s, 3, 4, 2e-3, BondState::bonded);
+  c.shear_displacement[0] = Vec3(0.0, 1e-9, 2e-9);
+  c.shear_displacement[2] = Vec3(0.0, 0.0, 3e-9);
+  c.tensile_force_limit[3] = 123.0;  // as an effect would set it
+  c.normal_force[0] = 5.0;
+  c.failure[2] = FailureMode::residual;  // an event of the last step
+  return c;
+}
+
+}  // namespace
+
+TEST(MergeNeighbours, KeepsHistoryDropsIdlePairsAndAddsNewcomersInOrder) {
+  const Particles s = row_of_spheres();
+  ContactParameters p;
+  ContactList c = four_contacts(p, s);
+  // The new neighbour pairs: (0, 1) and (3, 4) again, (1, 3) and (2, 3) new; (0, 2) and (1, 2) gone.
+  const std::vector<PairIndex> pairs = {{0, 1}, {1, 3}, {2, 3}, {3, 4}};
+  merge_neighbours(c, pairs, p, s);
+
+  ASSERT_EQ(c.size(), 5u);
+  const std::vector<std::pair<int, int>> order = {{0, 1}, {1, 2}, {1, 3}, {2, 3}, {3, 4}};
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    EXPECT_EQ(c.a[k], order[k].first) << k;
+    EXPECT_EQ(c.b[k], order[k].second) << k;
+  }
+  ContactList::for_each_field(c, [&](const auto& field) { EXPECT_EQ(field.size(), c.size()); });
+  // Survivors carry their history and properties.
+  EXPECT_EQ(c.state[0], BondState::bonded);
+  EXPECT_EQ(c.shear_displacement[0], Vec3(0.0, 1e-9, 2e-9));
+  EXPECT_EQ(c.normal_force[0], 5.0);
+  EXPECT_EQ(c.state[1], BondState::residual);  // not a neighbour pair any more, but touching
+  EXPECT_EQ(c.shear_displacement[1], Vec3(0.0, 0.0, 3e-9));
+  EXPECT_EQ(c.tensile_force_limit[4], 123.0);
+  // Newcomers: separated, D_eq of a contact formed after packing, K_n of Sec. 4.1.
+  for (const std::size_t k : {2u, 3u}) {
+    EXPECT_EQ(c.state[k], BondState::separated);
+    EXPECT_DOUBLE_EQ(c.equilibrium_distance[k], new_contact_equilibrium_distance(p, 1e-3, 1e-3));
+    EXPECT_DOUBLE_EQ(c.kn[k], normal_stiffness(p.E_c, c.equilibrium_distance[k]));
+    EXPECT_EQ(c.shear_displacement[k], Vec3::Zero());
+  }
+  // A failure is an event of one step: none survives the rebuild.
+  for (std::size_t k = 0; k < c.size(); ++k) EXPECT_EQ(c.failure[k], FailureMode::none);
+}
+
+TEST(MergeNeighbours, BondMomentFieldsOnlyWhenSwitchedOn) {
+  const Particles s = row_of_spheres();
+  ContactParameters p;
+  const std::vector<PairIndex> pairs = {{0, 1}, {1, 3}, {3, 4}};
+
+  ContactList plain = four_contacts(p, s);
+  merge_neighbours(plain, pairs, p, s);
+  EXPECT_FALSE(plain.bond_moment_springs);
+  EXPECT_TRUE(plain.bending_stiffness.empty());
+  EXPECT_TRUE(plain.bond_moment.empty());
+
+  ContactList springs = four_contacts(p, s);
+  springs.enable_bond_moments();
+  ASSERT_EQ(springs.bond_moment.size(), springs.size());
+  springs.bending_stiffness[3] = 7.0;
+  springs.bond_moment[3] = Vec3(1.0, 2.0, 3.0);
+  merge_neighbours(springs, pairs, p, s);
+  ASSERT_EQ(springs.size(), 4u);  // (0, 1), (1, 2), (1, 3), (3, 4)
+  ContactList::for_each_field(springs, [&](const auto& field) { EXPECT_EQ(field.size(), springs.size()); });
+  EXPECT_EQ(springs.bending_stiffness[3], 7.0);
+  EXPECT_EQ(springs.bond_moment[3], Vec3(1.0, 2.0, 3.0));
+  EXPECT_EQ(springs.bending_stiffness[2], 0.0);  // the newcomer (1, 3)
+}
