@@ -1,8 +1,12 @@
 // The contact list: the Verlet-list rebuild (merge_neighbours, in place) keeps every surviving
 // contact's whole history, drops idle pairs out of reach, adds newcomers with the properties of
-// their birth, and keeps the (a, b) order; the bond-moment fields exist only when switched on.
+// their birth, and keeps the (a, b) order; the bond-moment fields exist only when switched on; the
+// neighbour search finds every pair in range, in order.
 #include "dem/contact_list.hpp"
 #include "dem/neighbor_search.hpp"
+#include "dem/random.hpp"
+
+#include <omp.h>
 
 #include <gtest/gtest.h>
 
@@ -95,4 +99,32 @@ TEST(MergeNeighbours, BondMomentFieldsOnlyWhenSwitchedOn) {
   EXPECT_EQ(springs.bending_stiffness[3], 7.0);
   EXPECT_EQ(springs.bond_moment[3], Vec3(1.0, 2.0, 3.0));
   EXPECT_EQ(springs.bending_stiffness[2], 0.0);  // the newcomer (1, 3)
+}
+
+// The neighbour search against all pairs by brute force, on more spheres than one of its parallel
+// blocks holds, with 1 and 2 threads: the same sorted list.
+TEST(FindPairs, EqualsBruteForceSortedForAnyThreadCount) {
+  Random rng(11);
+  const std::size_t n = 1500;
+  std::vector<Vec3> x(n);
+  std::vector<double> r(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = Vec3(rng.uniform(0, 0.02), rng.uniform(0, 0.02), rng.uniform(0, 0.04));
+    r[i] = rng.uniform(0.5e-3, 0.8e-3);
+  }
+  const double factor = 1.05, skin = 0.1e-3;
+  std::vector<PairIndex> expected;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double cutoff = factor * (r[i] + r[j]) + skin;
+      if ((x[j] - x[i]).squaredNorm() < cutoff * cutoff)
+        expected.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j)});
+    }
+  ASSERT_GT(expected.size(), 500u);
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    const std::vector<PairIndex> found = find_pairs(x, r, factor, skin);
+    EXPECT_EQ(found, expected) << threads << " threads";
+  }
+  omp_set_num_threads(1);
 }

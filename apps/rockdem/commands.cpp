@@ -44,6 +44,7 @@ void log(const std::string& m) { std::cerr << m << "\n"; }
 json packing_json(const dem::PackingReport& r) {
   return {{"expansion_stages", r.stages},
           {"steps", r.steps},
+          {"neighbour_rebuilds", r.neighbour_rebuilds},
           {"unbalanced_force_ratio", r.unbalanced_force_ratio},
           {"max_overlap_ratio", r.max_overlap_ratio},
           {"porosity", r.porosity},
@@ -63,7 +64,7 @@ dem::Particles specimen(const dem::Parameters& p, const fs::path& out, json& pac
     os << "packing: " << s.size() << " spheres, porosity " << rep.porosity << ", mean radius "
        << rep.mean_radius * 1e3 << " mm, r_max/r_min " << rep.radius_ratio << ", unbalanced force ratio "
        << rep.unbalanced_force_ratio << ", max overlap " << rep.max_overlap_ratio << " (" << rep.steps
-       << " steps, " << rep.wall_s << " s)";
+       << " steps, " << rep.neighbour_rebuilds << " neighbour-list rebuilds, " << rep.wall_s << " s)";
     log(os.str());
   } else {
     packing_info = {{"source", p.specimen.file.empty() ? "fcc" : p.specimen.file}};
@@ -327,6 +328,12 @@ int bench(const CommonOptions& o, const BenchOptions& b) {
   fs::create_directories(out);
   json packing_info;
   const dem::Particles s = specimen(p, out, packing_info);
+  double z_lo = 1e300, z_hi = -1e300;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    z_lo = std::min(z_lo, s.position[i].z() - s.radius[i]);
+    z_hi = std::max(z_hi, s.position[i].z() + s.radius[i]);
+  }
+  const std::size_t n_spheres = s.size();
   std::vector<int> counts;
   if (o.threads > 0)
     counts = {o.threads};
@@ -340,12 +347,7 @@ int bench(const CommonOptions& o, const BenchOptions& b) {
   json last;
   for (const int t : counts) {
     omp_set_num_threads(t);
-    auto sim = dem::make_bonded_simulation(s, p);
-    double z_lo = 1e300, z_hi = -1e300;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      z_lo = std::min(z_lo, s.position[i].z() - s.radius[i]);
-      z_hi = std::max(z_hi, s.position[i].z() + s.radius[i]);
-    }
+    auto sim = dem::make_bonded_simulation(s, p);  // a copy: the packing serves every thread count
     sim->add_wall(dem::make_plane(dem::Vec3(0, 0, z_lo), dem::Vec3::UnitZ(), p.contact.E_c, p.contact.ks_kn, 0.0));
     const std::size_t top =
         sim->add_wall(dem::make_plane(dem::Vec3(0, 0, z_hi), -dem::Vec3::UnitZ(), p.contact.E_c, p.contact.ks_kn, 0.0));
@@ -356,15 +358,15 @@ int bench(const CommonOptions& o, const BenchOptions& b) {
     const auto t0 = std::chrono::steady_clock::now();
     sim->run(b.steps);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double ps = static_cast<double>(s.size()) * b.steps;
+    const double ps = static_cast<double>(n_spheres) * b.steps;
     const dem::StepTimers& tm = sim->timers();
     const double rate = ps / wall;
-    std::cout << std::setw(7) << t << std::setw(11) << s.size() << std::setw(8) << sim->n_bonds() << std::setw(19)
+    std::cout << std::setw(7) << t << std::setw(11) << n_spheres << std::setw(8) << sim->n_bonds() << std::setw(19)
               << std::setprecision(4) << rate << std::setw(17) << std::setprecision(3) << 1e9 * tm.force_s / ps
               << std::setw(18) << 1e9 * tm.integration_s / ps << std::setw(17) << 1e9 * tm.neighbour_s / ps << "\n";
     last = {{"threads", t},
             {"particle_steps_per_s", rate},
-            {"n_particles", s.size()},
+            {"n_particles", n_spheres},
             {"n_bonds", sim->n_bonds()},
             {"n_contact_list", sim->contacts().size()},
             {"steps", b.steps},
@@ -375,10 +377,18 @@ int bench(const CommonOptions& o, const BenchOptions& b) {
             {"neighbour_rebuilds", sim->n_neighbour_rebuilds()},
             {"time_step_s", sim->time_step()}};
     runs.push_back(last);
+    if (t == counts.back()) {
+      const dem::ContactList& c = sim->contacts();
+      std::size_t bytes = 0;
+      dem::ContactList::for_each_field(c, [&bytes](const auto& field) { bytes += sizeof(field[0]); });
+      std::cout << "contact list " << c.size() << " (" << std::setprecision(3)
+                << static_cast<double>(c.size()) / n_spheres << " a sphere, " << bytes << " bytes a contact)\n";
+      last["contact_bytes"] = bytes;
+    }
   }
   // The memory figure of issue 14: peak RSS at two sizes gives the bytes per extra sphere.
   const double rss = peak_rss_bytes();
-  std::cout << "peak RSS " << std::setprecision(4) << rss / 1048576.0 << " MiB (" << rss / s.size()
+  std::cout << "peak RSS " << std::setprecision(4) << rss / 1048576.0 << " MiB (" << rss / n_spheres
             << " bytes per sphere, program footprint included)\n";
   json j = last;
   j["peak_rss_bytes"] = rss;

@@ -64,29 +64,47 @@ std::vector<PairIndex> find_pairs(const std::vector<Vec3>& position, const std::
     for (std::size_t i = 0; i < n; ++i) members[fill[cell_of[i]]++] = static_cast<int>(i);
   }
 
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int cz = iz[i] + dz;
-      if (cz < 0 || cz >= g.nz) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int cy = iy[i] + dy;
-        if (cy < 0 || cy >= g.ny) continue;
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int cx = ix[i] + dx;
-          if (cx < 0 || cx >= g.nx) continue;
-          const int c = (cz * g.ny + cy) * g.nx + cx;
-          for (int k = start[c]; k < start[c + 1]; ++k) {
-            const int j = members[k];
-            if (j <= static_cast<int>(i)) continue;
-            const double cutoff = cutoff_factor * (radius[i] + radius[j]) + skin;
-            if ((position[j] - position[i]).squaredNorm() < cutoff * cutoff)
-              pairs.push_back({static_cast<std::int32_t>(i), j});
+  // Spheres in fixed blocks, in parallel: each block lists its spheres' partners j > i, each
+  // sphere's sorted, and the blocks are joined in order, so the list comes out sorted by (a, b)
+  // whatever the number of threads. (Serial, this search was 40% of a 25,000-sphere packing.)
+  constexpr std::size_t block = 512;
+  const std::size_t n_blocks = (n + block - 1) / block;
+  std::vector<std::vector<PairIndex>> block_pairs(n_blocks);
+#pragma omp parallel for schedule(dynamic)
+  for (std::size_t blk = 0; blk < n_blocks; ++blk) {
+    std::vector<PairIndex>& out = block_pairs[blk];
+    for (std::size_t i = blk * block; i < std::min(n, (blk + 1) * block); ++i) {
+      const std::size_t first = out.size();
+      for (int dz = -1; dz <= 1; ++dz) {
+        const int cz = iz[i] + dz;
+        if (cz < 0 || cz >= g.nz) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int cy = iy[i] + dy;
+          if (cy < 0 || cy >= g.ny) continue;
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int cx = ix[i] + dx;
+            if (cx < 0 || cx >= g.nx) continue;
+            const int c = (cz * g.ny + cy) * g.nx + cx;
+            for (int k = start[c]; k < start[c + 1]; ++k) {
+              const int j = members[k];
+              if (j <= static_cast<int>(i)) continue;
+              const double cutoff = cutoff_factor * (radius[i] + radius[j]) + skin;
+              if ((position[j] - position[i]).squaredNorm() < cutoff * cutoff)
+                out.push_back({static_cast<std::int32_t>(i), j});
+            }
           }
         }
       }
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
     }
   }
-  std::sort(pairs.begin(), pairs.end());
+  std::size_t total = 0;
+  for (const auto& bp : block_pairs) total += bp.size();
+  pairs.reserve(total);
+  for (auto& bp : block_pairs) {
+    pairs.insert(pairs.end(), bp.begin(), bp.end());
+    std::vector<PairIndex>().swap(bp);
+  }
   return pairs;
 }
 

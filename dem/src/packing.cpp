@@ -237,6 +237,7 @@ Particles random_packing(const Parameters& p, PackingReport* report, const Progr
       }
     }
     total_steps += done;
+    rep.neighbour_rebuilds += sim.n_neighbour_rebuilds();
     rep.mean_coordination = sim.mean_coordination();
     s.position = sim.particles().position;
     return done < max_steps;

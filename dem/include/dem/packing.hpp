@@ -23,6 +23,7 @@ namespace dem {
 struct PackingReport {
   int stages = 0;
   std::int64_t steps = 0;
+  std::int64_t neighbour_rebuilds = 0;  // Verlet-list rebuilds over all stages
   double unbalanced_force_ratio = 0.0;
   double max_overlap_ratio = 0.0;
   double porosity = 0.0;           // 1 - (sphere volume - overlap lenses) / container volume
