@@ -91,14 +91,18 @@ TEST(MergeNeighbours, BondMomentFieldsOnlyWhenSwitchedOn) {
   ContactList springs = four_contacts(p, s);
   springs.enable_bond_moments();
   ASSERT_EQ(springs.bond_moment.size(), springs.size());
-  springs.bending_stiffness[3] = 7.0;
-  springs.bond_moment[3] = Vec3(1.0, 2.0, 3.0);
-  merge_neighbours(springs, pairs, p, s);
-  ASSERT_EQ(springs.size(), 4u);  // (0, 1), (1, 2), (1, 3), (3, 4)
+  springs.bending_stiffness[2] = 7.0;  // (1, 2): moves to index 1
+  springs.bond_moment[2] = Vec3(1.0, 2.0, 3.0);
+  springs.twisting_stiffness[3] = 5.0;  // (3, 4): moves to index 4
+  const std::vector<PairIndex> more_pairs = {{0, 1}, {1, 3}, {2, 3}, {3, 4}};
+  merge_neighbours(springs, more_pairs, p, s);
+  ASSERT_EQ(springs.size(), 5u);  // (0, 1), (1, 2), (1, 3), (2, 3), (3, 4)
   ContactList::for_each_field(springs, [&](const auto& field) { EXPECT_EQ(field.size(), springs.size()); });
-  EXPECT_EQ(springs.bending_stiffness[3], 7.0);
-  EXPECT_EQ(springs.bond_moment[3], Vec3(1.0, 2.0, 3.0));
-  EXPECT_EQ(springs.bending_stiffness[2], 0.0);  // the newcomer (1, 3)
+  EXPECT_EQ(springs.bending_stiffness[1], 7.0);
+  EXPECT_EQ(springs.bond_moment[1], Vec3(1.0, 2.0, 3.0));
+  EXPECT_EQ(springs.twisting_stiffness[4], 5.0);
+  EXPECT_EQ(springs.bending_stiffness[2], 0.0);  // the newcomers (1, 3) and (2, 3)
+  EXPECT_EQ(springs.bond_moment[3], Vec3::Zero());
 }
 
 // The neighbour search against all pairs by brute force, on more spheres than one of its parallel

@@ -333,7 +333,6 @@ int bench(const CommonOptions& o, const BenchOptions& b) {
     z_lo = std::min(z_lo, s.position[i].z() - s.radius[i]);
     z_hi = std::max(z_hi, s.position[i].z() + s.radius[i]);
   }
-  const std::size_t n_spheres = s.size();
   std::vector<int> counts;
   if (o.threads > 0)
     counts = {o.threads};
@@ -358,15 +357,15 @@ int bench(const CommonOptions& o, const BenchOptions& b) {
     const auto t0 = std::chrono::steady_clock::now();
     sim->run(b.steps);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double ps = static_cast<double>(n_spheres) * b.steps;
+    const double ps = static_cast<double>(s.size()) * b.steps;
     const dem::StepTimers& tm = sim->timers();
     const double rate = ps / wall;
-    std::cout << std::setw(7) << t << std::setw(11) << n_spheres << std::setw(8) << sim->n_bonds() << std::setw(19)
+    std::cout << std::setw(7) << t << std::setw(11) << s.size() << std::setw(8) << sim->n_bonds() << std::setw(19)
               << std::setprecision(4) << rate << std::setw(17) << std::setprecision(3) << 1e9 * tm.force_s / ps
               << std::setw(18) << 1e9 * tm.integration_s / ps << std::setw(17) << 1e9 * tm.neighbour_s / ps << "\n";
     last = {{"threads", t},
             {"particle_steps_per_s", rate},
-            {"n_particles", n_spheres},
+            {"n_particles", s.size()},
             {"n_bonds", sim->n_bonds()},
             {"n_contact_list", sim->contacts().size()},
             {"steps", b.steps},
@@ -376,19 +375,19 @@ int bench(const CommonOptions& o, const BenchOptions& b) {
             {"neighbour_s", tm.neighbour_s},
             {"neighbour_rebuilds", sim->n_neighbour_rebuilds()},
             {"time_step_s", sim->time_step()}};
+    std::size_t contact_bytes = 0;  // the per-contact fields in use
+    dem::ContactList::for_each_field(sim->contacts(),
+                                     [&contact_bytes](const auto& field) { contact_bytes += sizeof(field[0]); });
+    last["contact_bytes"] = contact_bytes;
     runs.push_back(last);
-    if (t == counts.back()) {
-      const dem::ContactList& c = sim->contacts();
-      std::size_t bytes = 0;
-      dem::ContactList::for_each_field(c, [&bytes](const auto& field) { bytes += sizeof(field[0]); });
-      std::cout << "contact list " << c.size() << " (" << std::setprecision(3)
-                << static_cast<double>(c.size()) / n_spheres << " a sphere, " << bytes << " bytes a contact)\n";
-      last["contact_bytes"] = bytes;
-    }
+    if (t == counts.back())
+      std::cout << "contact list " << sim->contacts().size() << " (" << std::setprecision(3)
+                << static_cast<double>(sim->contacts().size()) / s.size() << " a sphere, " << contact_bytes
+                << " bytes a contact)\n";
   }
   // The memory figure of issue 14: peak RSS at two sizes gives the bytes per extra sphere.
   const double rss = peak_rss_bytes();
-  std::cout << "peak RSS " << std::setprecision(4) << rss / 1048576.0 << " MiB (" << rss / n_spheres
+  std::cout << "peak RSS " << std::setprecision(4) << rss / 1048576.0 << " MiB (" << rss / s.size()
             << " bytes per sphere, program footprint included)\n";
   json j = last;
   j["peak_rss_bytes"] = rss;
