@@ -1,8 +1,17 @@
 #include "dem/intact_bond_kernel.hpp"
 
+#include <bit>
 #include <cmath>
 
 namespace dem {
+namespace {
+
+// mask all ones: a, all zeros: b (exactly, bit for bit).
+inline __attribute__((always_inline)) double select_bits(std::uint64_t mask, double a, double b) {
+  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & mask) | (std::bit_cast<std::uint64_t>(b) & ~mask));
+}
+
+}  // namespace
 
 bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std::int64_t k1, double dt,
                         double overlap_limit, std::uint8_t* needs_full_law) {
@@ -28,11 +37,11 @@ bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std
   double* __restrict ArmB = c.arm_b.data();
   double* __restrict Fn = c.normal_force.data();
   FailureMode* __restrict Fail = c.failure.data();
-  int overlapped = 0;
-
-#pragma omp simd reduction(| : overlapped)
-  for (std::int64_t k = k0; k < k1; ++k) {
-    const std::int64_t ia = 3 * static_cast<std::int64_t>(A[k]), ib = 3 * static_cast<std::int64_t>(B[k]);
+  // One contact's elastic step; returns whether it finished with an overlap past the limit.
+  // ia, ib: 3 a, 3 b; is_bonded: the state is bonded. Writes whether the full law must take the
+  // contact over to `full_law`, returns whether it finished with an overlap past the limit.
+  const auto contact = [&](std::int64_t k, std::int64_t ia, std::int64_t ib, bool is_bonded,
+                           std::int64_t& full_law) __attribute__((always_inline)) -> std::int64_t {
     // pair_geometry
     const double abx = X[ib] - X[ia], aby = X[ib + 1] - X[ia + 1], abz = X[ib + 2] - X[ia + 2];
     const double d = std::sqrt(abx * abx + aby * aby + abz * abz);
@@ -84,18 +93,21 @@ bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std
     // Eq. 4 and Eq. 5 as tests: a failure is the full law's to handle. Bitwise operators and
     // selects instead of branches keep the loop straight-line, which is what lets it vectorise.
     const double strength = Coh[k] + fn * TanPhi[k];
-    const bool full = (State[k] != BondState::bonded) | (fn < -T[k]) | (strength < 0.0) |
+    const bool full = !is_bonded | (fn < -T[k]) | (strength < 0.0) |
                       (fsx * fsx + fsy * fsy + fsz * fsz > strength * strength) | !(dn2 < 1e-8) | !(s2 < 1e-8) |
                       !(std::abs(twist) < 1e-4);
-    needs_full_law[k] = full;
+    full_law = full;
     // The history (u_s, n) of a flagged contact stays as it was; its outputs are overwritten by
     // the full law.
-    Us[3 * k] = full ? ux0 : ux;
-    Us[3 * k + 1] = full ? uy0 : uy;
-    Us[3 * k + 2] = full ? uz0 : uz;
-    Nrm[3 * k] = full ? ox : nx;
-    Nrm[3 * k + 1] = full ? oy : ny;
-    Nrm[3 * k + 2] = full ? oz : nz;
+    // The select is written on the bits: as `full ? old : new` the compiler makes it a masked
+    // store, which it cannot do at stride 3, and the loop would not vectorise.
+    const std::uint64_t keep = -static_cast<std::uint64_t>(full);
+    Us[3 * k] = select_bits(keep, ux0, ux);
+    Us[3 * k + 1] = select_bits(keep, uy0, uy);
+    Us[3 * k + 2] = select_bits(keep, uz0, uz);
+    Nrm[3 * k] = select_bits(keep, ox, nx);
+    Nrm[3 * k + 1] = select_bits(keep, oy, ny);
+    Nrm[3 * k + 2] = select_bits(keep, oz, nz);
     F[3 * k] = fn * nx + fsx;
     F[3 * k + 1] = fn * ny + fsy;
     F[3 * k + 2] = fn * nz + fsz;
@@ -106,8 +118,37 @@ bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std
     ArmA[k] = arm_a;
     ArmB[k] = arm_b;
     Fn[k] = fn;
+    return static_cast<std::int64_t>(!full & (fn > overlap_limit * Kn[k] * Deq[k]));
+  };
+
+  // Blocks of eight contacts whose vectorised body holds only 8-byte values: a one-byte or
+  // four-byte value in it (state, flag, sphere index) would set the vectorisation factor to 64 or
+  // 16 lanes, several registers for every double of the body, and the loop would spend its time
+  // spilling them (issue 14). The narrow fields are widened before the body and narrowed after.
+  std::int64_t overlapped = 0;
+  constexpr std::int64_t lanes = 8;
+  std::int64_t k = k0;
+  for (; k + lanes <= k1; k += lanes) {
+    std::int64_t ia[lanes], ib[lanes], is_bonded[lanes], full_law[lanes];
+    for (std::int64_t j = 0; j < lanes; ++j) {
+      ia[j] = 3 * static_cast<std::int64_t>(A[k + j]);
+      ib[j] = 3 * static_cast<std::int64_t>(B[k + j]);
+      is_bonded[j] = State[k + j] == BondState::bonded;
+    }
+#pragma omp simd reduction(| : overlapped)
+    for (std::int64_t j = 0; j < lanes; ++j)
+      overlapped |= contact(k + j, ia[j], ib[j], is_bonded[j] != 0, full_law[j]);
+    for (std::int64_t j = 0; j < lanes; ++j) {
+      needs_full_law[k + j] = static_cast<std::uint8_t>(full_law[j]);
+      Fail[k + j] = FailureMode::none;
+    }
+  }
+  for (; k < k1; ++k) {
+    std::int64_t full_law;
+    overlapped |= contact(k, 3 * static_cast<std::int64_t>(A[k]), 3 * static_cast<std::int64_t>(B[k]),
+                          State[k] == BondState::bonded, full_law);
+    needs_full_law[k] = static_cast<std::uint8_t>(full_law);
     Fail[k] = FailureMode::none;
-    overlapped |= static_cast<int>(!full & (fn > overlap_limit * Kn[k] * Deq[k]));
   }
   return overlapped != 0;
 }

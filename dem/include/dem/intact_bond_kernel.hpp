@@ -6,7 +6,8 @@
 // small-angle forms of the shear-vector carry (the same series contact_law.hpp switches to below
 // its thresholds), and the strength checks of Eqs. 4-5 as tests only. Written on plain doubles
 // (no Eigen temporaries) and without branches, the compiler evaluates it eight contacts at a time
-// (AVX-512) with gathers of the sphere data.
+// (AVX-512) with gathers of the sphere data; blocks of eight with only 8-byte values in the body
+// keep it at eight lanes (see the loop).
 //
 // Every contact the kernel cannot finish keeps its history and is flagged: not intact, a strength
 // reached (a failure to handle), a rotation above the small-angle thresholds, dashpots on. The
