@@ -14,7 +14,12 @@ gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${t
 add_executable(integration_tests test_uniaxial.cpp test_laboratory.cpp test_checkpoint.cpp test_effects.cpp
                                  test_calibration_run.cpp test_measured_loop_run.cpp)
 target_link_libraries(integration_tests PRIVATE dem_io verification calibration GTest::gtest_main)
-gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration ENVIRONMENT "${test_env}")
+gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow.*"
+                     PROPERTIES LABELS integration ENVIRONMENT "${test_env}")
+# Suites named *Slow (the measured-data loop's further blind cases, 10-20 min each): label slow,
+# left out of scripts/run-tests.sh (the suite stays under 20 min); `ctest --test-dir build -L slow`.
+gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow.*" TEST_LIST integration_slow_tests
+                     PROPERTIES LABELS slow TIMEOUT 3600 ENVIRONMENT "${test_env}")
 
 # The command line: bad input gives a one-line error and a non-zero exit, and leaves no summary.
 set(rockdem_exe $<TARGET_FILE:rockdem>)

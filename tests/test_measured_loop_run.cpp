@@ -57,6 +57,17 @@ TEST(MeasuredLoop, NamesAPlantedMachineComplianceRecoversItAndCutsTheError) {
   EXPECT_EQ(o.ranking.front().effect, "machine_compliance");
 }
 
+// A load cell zeroed 8 MPa low: a distortion outside the catalogue, which no effect may claim.
+// ~12 min on 2 cores: label `slow`, outside the default suite (`ctest --test-dir build -L slow`).
+TEST(MeasuredLoopSlow, ALoadCellOffsetStaysUnexplained) {
+  const Blind b;
+  SyntheticOptions o;
+  o.load_cell_offset = 8e6;
+  const LoopOutcome r = b.loop(b.make("", 0.0, o), "load_cell");
+  EXPECT_NE(r.verdict, "explained");
+  EXPECT_TRUE(r.effect.empty());
+}
+
 // No effect: the residual is the noise and the model's own scatter, and nothing is added. Then the
 // loop is cut back to its first two model runs and resumed: the same outcome, those two read back.
 TEST(MeasuredLoop, AddsNothingWithoutAnEffectAndResumesToTheSameOutcome) {
