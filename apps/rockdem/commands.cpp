@@ -327,7 +327,8 @@ int bench(const CommonOptions& o, const BenchOptions& b) {
   const fs::path out(o.out);
   fs::create_directories(out);
   json packing_info;
-  const dem::Particles s = specimen(p, out, packing_info);
+  dem::Particles s = specimen(p, out, packing_info);
+  const std::size_t n_spheres = s.size();  // s is moved into the last run's simulation
   double z_lo = 1e300, z_hi = -1e300;
   for (std::size_t i = 0; i < s.size(); ++i) {
     z_lo = std::min(z_lo, s.position[i].z() - s.radius[i]);
@@ -346,7 +347,9 @@ int bench(const CommonOptions& o, const BenchOptions& b) {
   json last;
   for (const int t : counts) {
     omp_set_num_threads(t);
-    auto sim = dem::make_bonded_simulation(s, p);  // a copy: the packing serves every thread count
+    // A copy for every thread count but the last, which takes the packing itself: the peak RSS
+    // below is then that of one specimen, as in a run (issue 14's memory figure).
+    auto sim = t == counts.back() ? dem::make_bonded_simulation(std::move(s), p) : dem::make_bonded_simulation(s, p);
     sim->add_wall(dem::make_plane(dem::Vec3(0, 0, z_lo), dem::Vec3::UnitZ(), p.contact.E_c, p.contact.ks_kn, 0.0));
     const std::size_t top =
         sim->add_wall(dem::make_plane(dem::Vec3(0, 0, z_hi), -dem::Vec3::UnitZ(), p.contact.E_c, p.contact.ks_kn, 0.0));
@@ -357,15 +360,15 @@ int bench(const CommonOptions& o, const BenchOptions& b) {
     const auto t0 = std::chrono::steady_clock::now();
     sim->run(b.steps);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double ps = static_cast<double>(s.size()) * b.steps;
+    const double ps = static_cast<double>(n_spheres) * b.steps;
     const dem::StepTimers& tm = sim->timers();
     const double rate = ps / wall;
-    std::cout << std::setw(7) << t << std::setw(11) << s.size() << std::setw(8) << sim->n_bonds() << std::setw(19)
+    std::cout << std::setw(7) << t << std::setw(11) << n_spheres << std::setw(8) << sim->n_bonds() << std::setw(19)
               << std::setprecision(4) << rate << std::setw(17) << std::setprecision(3) << 1e9 * tm.force_s / ps
               << std::setw(18) << 1e9 * tm.integration_s / ps << std::setw(17) << 1e9 * tm.neighbour_s / ps << "\n";
     last = {{"threads", t},
             {"particle_steps_per_s", rate},
-            {"n_particles", s.size()},
+            {"n_particles", n_spheres},
             {"n_bonds", sim->n_bonds()},
             {"n_contact_list", sim->contacts().size()},
             {"steps", b.steps},
@@ -382,12 +385,12 @@ int bench(const CommonOptions& o, const BenchOptions& b) {
     runs.push_back(last);
     if (t == counts.back())
       std::cout << "contact list " << sim->contacts().size() << " (" << std::setprecision(3)
-                << static_cast<double>(sim->contacts().size()) / s.size() << " a sphere, " << contact_bytes
+                << static_cast<double>(sim->contacts().size()) / n_spheres << " a sphere, " << contact_bytes
                 << " bytes a contact)\n";
   }
   // The memory figure of issue 14: peak RSS at two sizes gives the bytes per extra sphere.
   const double rss = peak_rss_bytes();
-  std::cout << "peak RSS " << std::setprecision(4) << rss / 1048576.0 << " MiB (" << rss / s.size()
+  std::cout << "peak RSS " << std::setprecision(4) << rss / 1048576.0 << " MiB (" << rss / n_spheres
             << " bytes per sphere, program footprint included)\n";
   json j = last;
   j["peak_rss_bytes"] = rss;
