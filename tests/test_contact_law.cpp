@@ -208,8 +208,8 @@ TEST(ContactLaw, ReleasedContactTakesTheSpringsOfItsNewEquilibriumDistance) {
   ASSERT_EQ(c.size(), 1u);
   EXPECT_EQ(c.state[0], BondState::separated);
   EXPECT_DOUBLE_EQ(c.equilibrium_distance[0], d_new);
-  EXPECT_DOUBLE_EQ(c.kn[0], kn_of(p, d_new));
-  EXPECT_DOUBLE_EQ(c.ks[0], p.contact.ks_kn * kn_of(p, d_new));
+  EXPECT_DOUBLE_EQ(c.kn(0), kn_of(p, d_new));
+  EXPECT_DOUBLE_EQ(c.ks(0), p.contact.ks_kn * kn_of(p, d_new));
   const double gap = 1e-6;  // come back to d_new - gap: compression of the new spring
   const double x_now = sim->particles().position[1].x();
   move(*sim, 1, Vec3(d_new - gap - x_now, 0, 0));

@@ -70,7 +70,7 @@ TEST(MergeNeighbours, KeepsHistoryDropsIdlePairsAndAddsNewcomersInOrder) {
   for (const std::size_t k : {2u, 3u}) {
     EXPECT_EQ(c.state[k], BondState::separated);
     EXPECT_DOUBLE_EQ(c.equilibrium_distance[k], new_contact_equilibrium_distance(p, 1e-3, 1e-3));
-    EXPECT_DOUBLE_EQ(c.kn[k], normal_stiffness(p.E_c, c.equilibrium_distance[k]));
+    EXPECT_DOUBLE_EQ(c.kn(k), normal_stiffness(p.E_c, c.equilibrium_distance[k]));
     EXPECT_EQ(c.shear_displacement[k], Vec3::Zero());
   }
   // A failure is an event of one step: none survives the rebuild.
@@ -131,4 +131,35 @@ TEST(FindPairs, EqualsBruteForceSortedForAnyThreadCount) {
     EXPECT_EQ(found, expected) << threads << " threads";
   }
   omp_set_num_threads(1);
+}
+
+// K_n, K_s and tan(phi) are derived, not stored: for every state they must equal, bit for bit,
+// what contact_properties gives a contact born in that state (and so what the list stored before
+// issue 14), with the input's friction angle for intact and cohesionless contacts and phi_r for
+// residual and separated ones.
+TEST(ContactList, DerivedStiffnessAndFrictionEqualTheContactProperties) {
+  ContactParameters p;
+  p.E_c = 70e9;
+  p.ks_kn = 0.3;
+  p.friction_angle = 0.9;
+  p.residual_friction_ratio = 0.4;
+  Particles s = row_of_spheres();
+  s.radius[1] = 1.3e-3;
+  ContactList c;
+  const BondState states[] = {BondState::bonded, BondState::cohesionless, BondState::residual, BondState::separated};
+  for (int k = 0; k < 4; ++k) c.add(p, s, k, k + 1, 2.1e-3 + 1e-4 * k, states[k]);
+  for (std::size_t k = 0; k < 4; ++k) {
+    const ContactProperties q =
+        contact_properties(p, s.radius[c.a[k]], s.radius[c.b[k]], c.equilibrium_distance[k], c.state[k]);
+    EXPECT_EQ(c.kn(k), q.kn) << k;
+    EXPECT_EQ(c.ks(k), q.ks) << k;
+    EXPECT_EQ(c.tan_phi(k), q.tan_phi) << k;
+  }
+  EXPECT_NE(c.tan_phi(0), c.tan_phi(2));
+  // A release (contact_law.hpp) sets D_eq and the state; the derived K_n then is the released one.
+  const ReleasedContact r = released_contact(p, s.radius[0], s.radius[1]);
+  c.equilibrium_distance[0] = r.equilibrium_distance;
+  c.state[0] = BondState::separated;
+  EXPECT_EQ(c.kn(0), r.kn);
+  EXPECT_EQ(c.ks(0), r.ks);
 }

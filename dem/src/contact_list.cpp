@@ -1,6 +1,7 @@
 #include "dem/contact_list.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <type_traits>
 
 namespace dem {
@@ -16,14 +17,12 @@ void ContactList::reserve(std::size_t n) {
 void ContactList::add(const ContactParameters& p, const Particles& s, std::int32_t i, std::int32_t j,
                       double d_eq, BondState st) {
   const ContactProperties c = contact_properties(p, s.radius[i], s.radius[j], d_eq, st);
+  set_contact_parameters(p);
   a.push_back(i);
   b.push_back(j);
   equilibrium_distance.push_back(d_eq);
-  kn.push_back(c.kn);
-  ks.push_back(c.ks);
   tensile_force_limit.push_back(c.tensile_force_limit);
   cohesion_force.push_back(c.cohesion_force);
-  tan_phi.push_back(c.tan_phi);
   point_fraction.push_back(contact_point_fraction(s.radius[i], s.radius[j]));
   state.push_back(st);
   shear_displacement.push_back(Vec3::Zero());
@@ -40,6 +39,14 @@ void ContactList::add(const ContactParameters& p, const Particles& s, std::int32
   arm_b.push_back(0.0);
   normal_force.push_back(0.0);
   failure.push_back(FailureMode::none);
+}
+
+void ContactList::set_contact_parameters(const ContactParameters& p) {
+  // The same expressions as contact_properties and released_contact, so the values agree bit for bit.
+  pi_E_c = pi * p.E_c;
+  ks_kn = p.ks_kn;
+  tan_phi_intact = std::tan(p.friction_angle);
+  tan_phi_residual = std::tan(p.residual_friction_ratio * p.friction_angle);
 }
 
 void ContactList::enable_bond_moments() {
@@ -70,6 +77,7 @@ void merge_neighbours(ContactList& list, const std::vector<PairIndex>& pairs, co
   // Where each contact of the merged list comes from: k >= 0 is contact k of the list, -1 - m the
   // m-th newcomer. The fields are then rebuilt one at a time, so the rebuild costs one field and
   // this plan beyond the list, not a second list (issue 14: that copy was the memory peak).
+  list.set_contact_parameters(p);
   ContactList newcomers;
   newcomers.bond_moment_springs = list.bond_moment_springs;
   std::vector<std::int64_t> source;

@@ -22,11 +22,10 @@ bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std
   const std::int32_t* __restrict A = c.a.data();
   const std::int32_t* __restrict B = c.b.data();
   const double* __restrict Deq = c.equilibrium_distance.data();
-  const double* __restrict Kn = c.kn.data();
-  const double* __restrict Ks = c.ks.data();
   const double* __restrict T = c.tensile_force_limit.data();
   const double* __restrict Coh = c.cohesion_force.data();
-  const double* __restrict TanPhi = c.tan_phi.data();
+  // K_n, K_s and tan(phi) of an intact bond, as ContactList derives them.
+  const double pi_E_c = c.pi_E_c, ks_kn = c.ks_kn, tan_phi = c.tan_phi_intact;
   const double* __restrict Pf = c.point_fraction.data();
   const BondState* __restrict State = c.state.data();
   double* __restrict Us = c.shear_displacement.front().data();
@@ -88,11 +87,12 @@ bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std
     uy += duy - ny * dun;
     uz += duz - nz * dun;
     // Eq. 1 and Eq. 2
-    const double fn = Kn[k] * (Deq[k] - d);
-    const double fsx = -Ks[k] * ux, fsy = -Ks[k] * uy, fsz = -Ks[k] * uz;
+    const double kn = pi_E_c * Deq[k] / 4.0, ks = ks_kn * kn;
+    const double fn = kn * (Deq[k] - d);
+    const double fsx = -ks * ux, fsy = -ks * uy, fsz = -ks * uz;
     // Eq. 4 and Eq. 5 as tests: a failure is the full law's to handle. Bitwise operators and
     // selects instead of branches keep the loop straight-line, which is what lets it vectorise.
-    const double strength = Coh[k] + fn * TanPhi[k];
+    const double strength = Coh[k] + fn * tan_phi;
     const bool full = !is_bonded | (fn < -T[k]) | (strength < 0.0) |
                       (fsx * fsx + fsy * fsy + fsz * fsz > strength * strength) | !(dn2 < 1e-8) | !(s2 < 1e-8) |
                       !(std::abs(twist) < 1e-4);
@@ -118,7 +118,7 @@ bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std
     ArmA[k] = arm_a;
     ArmB[k] = arm_b;
     Fn[k] = fn;
-    return static_cast<std::int64_t>(!full & (fn > overlap_limit * Kn[k] * Deq[k]));
+    return static_cast<std::int64_t>(!full & (fn > overlap_limit * kn * Deq[k]));
   };
 
   // Blocks of eight contacts whose vectorised body holds only 8-byte values: a one-byte or

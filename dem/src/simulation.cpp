@@ -108,10 +108,10 @@ double Simulation::critical_time_step() const {
     const double gi = std::sqrt(s.mass[i] / s.inertia[i]), gj = std::sqrt(s.mass[j] / s.inertia[j]);
     // Gershgorin row sums of the mass-scaled stiffness matrix, counting the coupling of the shear
     // spring to both spheres' translation and rotation.
-    kt[i] += c.kn[k] + c.ks[k] * (1.0 + arm_i * gi);
-    kt[j] += c.kn[k] + c.ks[k] * (1.0 + arm_j * gj);
-    kr[i] += c.ks[k] * (arm_i * arm_i + arm_i / gi);
-    kr[j] += c.ks[k] * (arm_j * arm_j + arm_j / gj);
+    kt[i] += c.kn(k) + c.ks(k) * (1.0 + arm_i * gi);
+    kt[j] += c.kn(k) + c.ks(k) * (1.0 + arm_j * gj);
+    kr[i] += c.ks(k) * (arm_i * arm_i + arm_i / gi);
+    kr[j] += c.ks(k) * (arm_j * arm_j + arm_j / gj);
     if (bond_moments_) {  // the rotational springs couple the two spheres' rotations only
       kr[i] += c.bending_stiffness[k] + c.twisting_stiffness[k];
       kr[j] += c.bending_stiffness[k] + c.twisting_stiffness[k];
@@ -190,8 +190,8 @@ void Simulation::compute_contact_forces() {
       Vec3 v_rel = Vec3::Zero();
       if (dashpots) {
         const double m_eff = s.mass[ia] * s.mass[ib] / (s.mass[ia] + s.mass[ib]);
-        cn = 2.0 * beta_n * std::sqrt(m_eff * c.kn[k]);
-        cs = 2.0 * beta_s * std::sqrt(m_eff * c.ks[k]);
+        cn = 2.0 * beta_n * std::sqrt(m_eff * c.kn(k));
+        cs = 2.0 * beta_s * std::sqrt(m_eff * c.ks(k));
         v_rel = contact_relative_velocity(g.normal, g.arm_a, g.arm_b, va, vb, wa, wb);
       }
       // Only unbonded contacts can be released; bonds need neither distance.
@@ -202,9 +202,12 @@ void Simulation::compute_contact_forces() {
         release = std::max(c.equilibrium_distance[k], released.equilibrium_distance);
       }
       Vec3 no_bond_moment = Vec3::Zero();  // a list without the bond-moment fields
+      // K_n, K_s, tan(phi) as the list derives them; what the law writes to them on a release or a
+      // failure follows again from the new D_eq and state (ContactList), so it is not kept.
+      double kn = c.kn(k), ks = c.ks(k), tan_phi = c.tan_phi(k);
       const ContactForce f = apply_contact_law(
           ContactStateRef{c.state[k], c.shear_displacement[k], c.equilibrium_distance[k], c.cohesion_force[k],
-                          c.tan_phi[k], c.kn[k], c.ks[k], c.tensile_force_limit[k],
+                          tan_phi, kn, ks, c.tensile_force_limit[k],
                           c.bond_moment_springs ? c.bond_moment[k] : no_bond_moment},
           g, tan_phi_r, released, release, cn, cs, v_rel, rim);
       c.force_on_b[k] = f.force_on_b;
@@ -215,7 +218,7 @@ void Simulation::compute_contact_forces() {
       c.failure[k] = f.failure;
       failed = failed || f.failure != FailureMode::none;
       // (D_eq - d) / D_eq > limit, without a division in the loop
-      overlapped = overlapped || f.normal_force > overlap_limit * c.kn[k] * c.equilibrium_distance[k];
+      overlapped = overlapped || f.normal_force > overlap_limit * c.kn(k) * c.equilibrium_distance[k];
     }
   }
   overlap_exceeded_ = overlapped;
@@ -369,8 +372,8 @@ Energy Simulation::energy() const {
   for (std::size_t k = 0; k < c.size(); ++k) {
     if (c.state[k] == BondState::separated) continue;
     if (c.state[k] != BondState::bonded && c.normal_force[k] <= 0.0) continue;
-    e.normal_spring += 0.5 * c.normal_force[k] * c.normal_force[k] / c.kn[k];
-    e.shear_spring += 0.5 * c.ks[k] * c.shear_displacement[k].squaredNorm();
+    e.normal_spring += 0.5 * c.normal_force[k] * c.normal_force[k] / c.kn(k);
+    e.shear_spring += 0.5 * c.ks(k) * c.shear_displacement[k].squaredNorm();
     if (bond_moments_ && c.state[k] == BondState::bonded) {
       const double twist = c.bond_moment[k].dot(c.normal[k]);
       const Vec3 bending = c.bond_moment[k] - twist * c.normal[k];
@@ -417,7 +420,7 @@ double Simulation::max_contact_strain() const {
   double worst = 0.0;
   for (std::size_t k = 0; k < contacts_.size(); ++k)
     if (contacts_.normal_force[k] > 0.0)
-      worst = std::max(worst, contacts_.normal_force[k] / (contacts_.kn[k] * contacts_.equilibrium_distance[k]));
+      worst = std::max(worst, contacts_.normal_force[k] / (contacts_.kn(k) * contacts_.equilibrium_distance[k]));
   return worst;
 }
 

@@ -23,7 +23,8 @@ void particles_io(IO& io, P& s) {
 
 template <class IO, class C>
 void contacts_io(IO& io, C& c) {
-  io.tag("contacts.v2");  // v2: the bond-moment fields only with bond moments (issue 14)
+  // v2: the bond-moment fields only with bond moments; v3: K_n, K_s, tan(phi) derived (issue 14)
+  io.tag("contacts.v3");
   io.value(c.bond_moment_springs);
   ContactList::for_each_field(c, [&io](auto& v) { io.values(v); });
 }

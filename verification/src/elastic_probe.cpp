@@ -198,8 +198,8 @@ BondFabric bond_fabric(const dem::Particles& packing, const dem::Parameters& p) 
     const Eigen::Vector3d d = s.position[c.b[k]] - s.position[c.a[k]];
     f.normals.push_back(d.normalized());
     f.lengths.push_back(d.norm());
-    f.kn.push_back(c.kn[k]);
-    f.ks.push_back(c.ks[k]);
+    f.kn.push_back(c.kn(k));
+    f.ks.push_back(c.ks(k));
   }
   f.volume = dem::pi * 0.25 * p.specimen.diameter * p.specimen.diameter * p.specimen.height;
   return f;

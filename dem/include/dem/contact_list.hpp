@@ -15,10 +15,8 @@ namespace dem {
 struct ContactList {
   std::vector<std::int32_t> a, b;
   std::vector<double> equilibrium_distance;  // D_eq (Section 2.1)
-  std::vector<double> kn, ks;                // N/m
   std::vector<double> tensile_force_limit;   // T A_c, N (0 once broken)
   std::vector<double> cohesion_force;        // c A_c, N (0 once broken)
-  std::vector<double> tan_phi;
   std::vector<double> point_fraction;        // R_a / (R_a + R_b): where C sits on AB
   std::vector<BondState> state;
   std::vector<Vec3> shear_displacement;      // u_s, on the current contact plane
@@ -39,12 +37,28 @@ struct ContactList {
   std::vector<double> normal_force;          // F_n, compression positive
   std::vector<FailureMode> failure;          // failure in the last step
 
+  // K_n, K_s and tan(phi) are not stored: they follow from D_eq and the state by the contact
+  // parameters the list was made with (contact_properties, released_contact: Sec. 2.1, 4.1), which
+  // saves 24 bytes a contact (issue 14). The full law's writes to them on a release or a failure
+  // change D_eq and the state to match.
+  double pi_E_c = 0.0;           // pi E_c, Pa: K_n = pi E_c D_eq / 4 (normal_stiffness)
+  double ks_kn = 0.0;            // K_s / K_n
+  double tan_phi_intact = 0.0;   // tan(phi): bonded and cohesionless contacts
+  double tan_phi_residual = 0.0; // tan(phi_r): residual and separated contacts
+  // The law's constants from the contact parameters (add and merge_neighbours set them).
+  void set_contact_parameters(const ContactParameters& p);
+  double kn(std::size_t k) const { return pi_E_c * equilibrium_distance[k] / 4.0; }
+  double ks(std::size_t k) const { return ks_kn * kn(k); }
+  double tan_phi(std::size_t k) const {
+    return state[k] == BondState::bonded || state[k] == BondState::cohesionless ? tan_phi_intact : tan_phi_residual;
+  }
+
   // Every per-contact field, in checkpoint order: clear, reserve, copy and the checkpoint derive
   // from these lists, so a new field is declared in the struct and here, nowhere else.
   static constexpr auto fields() {
-    return std::make_tuple(&ContactList::a, &ContactList::b, &ContactList::equilibrium_distance, &ContactList::kn,
-                           &ContactList::ks, &ContactList::tensile_force_limit, &ContactList::cohesion_force,
-                           &ContactList::tan_phi, &ContactList::point_fraction, &ContactList::state,
+    return std::make_tuple(&ContactList::a, &ContactList::b, &ContactList::equilibrium_distance,
+                           &ContactList::tensile_force_limit, &ContactList::cohesion_force,
+                           &ContactList::point_fraction, &ContactList::state,
                            &ContactList::shear_displacement, &ContactList::normal, &ContactList::force_on_b,
                            &ContactList::moment_direction, &ContactList::arm_a, &ContactList::arm_b,
                            &ContactList::normal_force, &ContactList::failure);

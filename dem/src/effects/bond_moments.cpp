@@ -51,8 +51,8 @@ public:
     for (std::size_t k = 0; k < c.size(); ++k) {
       if (c.state[k] != BondState::bonded) continue;
       const double d2 = c.equilibrium_distance[k] * c.equilibrium_distance[k];
-      c.bending_stiffness[k] = beta_b * c.kn[k] * d2 / 16.0;
-      c.twisting_stiffness[k] = beta_t * c.ks[k] * d2 / 8.0;
+      c.bending_stiffness[k] = beta_b * c.kn(k) * d2 / 16.0;
+      c.twisting_stiffness[k] = beta_t * c.ks(k) * d2 / 8.0;
       c.rim_moment_factor[k] = contribution / (0.5 * (p.radius[c.a[k]] + p.radius[c.b[k]]));
     }
   }
