@@ -36,9 +36,8 @@ bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std
   double* __restrict ArmB = c.arm_b.data();
   double* __restrict Fn = c.normal_force.data();
   FailureMode* __restrict Fail = c.failure.data();
-  // One contact's elastic step; returns whether it finished with an overlap past the limit.
-  // ia, ib: 3 a, 3 b; is_bonded: the state is bonded. Writes whether the full law must take the
-  // contact over to `full_law`, returns whether it finished with an overlap past the limit.
+  // One contact's elastic step (ia, ib: 3 a, 3 b). Writes to `full_law` whether the full law must
+  // take the contact over; returns whether it finished with an overlap past the limit.
   const auto contact = [&](std::int64_t k, std::int64_t ia, std::int64_t ib, bool is_bonded,
                            std::int64_t& full_law) __attribute__((always_inline)) -> std::int64_t {
     // pair_geometry
