@@ -43,7 +43,7 @@ void ContactList::add(const ContactParameters& p, const Particles& s, std::int32
 
 void ContactList::set_contact_parameters(const ContactParameters& p) {
   // The same expressions as contact_properties and released_contact, so the values agree bit for bit.
-  pi_E_c = pi * p.E_c;
+  E_c = p.E_c;
   ks_kn = p.ks_kn;
   tan_phi_intact = std::tan(p.friction_angle);
   tan_phi_residual = std::tan(p.residual_friction_ratio * p.friction_angle);

@@ -25,7 +25,7 @@ bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std
   const double* __restrict T = c.tensile_force_limit.data();
   const double* __restrict Coh = c.cohesion_force.data();
   // K_n, K_s and tan(phi) of an intact bond, as ContactList derives them.
-  const double pi_E_c = c.pi_E_c, ks_kn = c.ks_kn, tan_phi = c.tan_phi_intact;
+  const double E_c = c.E_c, ks_kn = c.ks_kn, tan_phi = c.tan_phi_intact;
   const double* __restrict Pf = c.point_fraction.data();
   const BondState* __restrict State = c.state.data();
   double* __restrict Us = c.shear_displacement.front().data();
@@ -86,7 +86,7 @@ bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std
     uy += duy - ny * dun;
     uz += duz - nz * dun;
     // Eq. 1 and Eq. 2
-    const double kn = pi_E_c * Deq[k] / 4.0, ks = ks_kn * kn;
+    const double kn = normal_stiffness(E_c, Deq[k]), ks = ks_kn * kn;
     const double fn = kn * (Deq[k] - d);
     const double fsx = -ks * ux, fsy = -ks * uy, fsz = -ks * uz;
     // Eq. 4 and Eq. 5 as tests: a failure is the full law's to handle. Bitwise operators and

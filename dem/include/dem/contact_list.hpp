@@ -41,13 +41,13 @@ struct ContactList {
   // parameters the list was made with (contact_properties, released_contact: Sec. 2.1, 4.1), which
   // saves 24 bytes a contact (issue 14). The full law's writes to them on a release or a failure
   // change D_eq and the state to match.
-  double pi_E_c = 0.0;           // pi E_c, Pa: K_n = pi E_c D_eq / 4 (normal_stiffness)
+  double E_c = 0.0;              // Pa, for K_n = normal_stiffness(E_c, D_eq)
   double ks_kn = 0.0;            // K_s / K_n
   double tan_phi_intact = 0.0;   // tan(phi): bonded and cohesionless contacts
   double tan_phi_residual = 0.0; // tan(phi_r): residual and separated contacts
   // The law's constants from the contact parameters (add and merge_neighbours set them).
   void set_contact_parameters(const ContactParameters& p);
-  double kn(std::size_t k) const { return pi_E_c * equilibrium_distance[k] / 4.0; }
+  double kn(std::size_t k) const { return normal_stiffness(E_c, equilibrium_distance[k]); }
   double ks(std::size_t k) const { return ks_kn * kn(k); }
   double tan_phi(std::size_t k) const {
     return state[k] == BondState::bonded || state[k] == BondState::cohesionless ? tan_phi_intact : tan_phi_residual;
