@@ -37,7 +37,7 @@ ContactList four_contacts(const ContactParameters& p, const Particles& s) {
   c.shear_displacement[0] = Vec3(0.0, 1e-9, 2e-9);
   c.shear_displacement[2] = Vec3(0.0, 0.0, 3e-9);
   c.tensile_force_limit[3] = 123.0;  // as an effect would set it
-  c.normal_force[0] = 5.0;
+  c.distance[0] = 1.9e-3;  // as the last evaluation left it
   c.failure[2] = FailureMode::residual;  // an event of the last step
   return c;
 }
@@ -62,7 +62,7 @@ TEST(MergeNeighbours, KeepsHistoryDropsIdlePairsAndAddsNewcomersInOrder) {
   // Survivors carry their history and properties.
   EXPECT_EQ(c.state[0], BondState::bonded);
   EXPECT_EQ(c.shear_displacement[0], Vec3(0.0, 1e-9, 2e-9));
-  EXPECT_EQ(c.normal_force[0], 5.0);
+  EXPECT_EQ(c.distance[0], 1.9e-3);
   EXPECT_EQ(c.state[1], BondState::residual);  // not a neighbour pair any more, but touching
   EXPECT_EQ(c.shear_displacement[1], Vec3(0.0, 0.0, 3e-9));
   EXPECT_EQ(c.tensile_force_limit[4], 123.0);
@@ -73,8 +73,9 @@ TEST(MergeNeighbours, KeepsHistoryDropsIdlePairsAndAddsNewcomersInOrder) {
     EXPECT_DOUBLE_EQ(c.kn(k), normal_stiffness(p.E_c, c.equilibrium_distance[k]));
     EXPECT_EQ(c.shear_displacement[k], Vec3::Zero());
   }
-  // A failure is an event of one step: none survives the rebuild.
-  for (std::size_t k = 0; k < c.size(); ++k) EXPECT_EQ(c.failure[k], FailureMode::none);
+  // The last evaluation's outcome moves with its contact (normal_force(k) reads it); newcomers have none.
+  EXPECT_EQ(c.failure[1], FailureMode::residual);
+  for (const std::size_t k : {0u, 2u, 3u, 4u}) EXPECT_EQ(c.failure[k], FailureMode::none) << k;
 }
 
 TEST(MergeNeighbours, BondMomentFieldsOnlyWhenSwitchedOn) {
@@ -162,4 +163,58 @@ TEST(ContactList, DerivedStiffnessAndFrictionEqualTheContactProperties) {
   c.state[0] = BondState::separated;
   EXPECT_EQ(c.kn(0), r.kn);
   EXPECT_EQ(c.ks(0), r.ks);
+}
+
+// The arms and F_n are derived from the last evaluation's distance: after apply_contact_law in
+// every branch (a bond compressed, stretched, failing in tension, in tension under its rim load,
+// failing in shear; a broken contact compressed, stretched and released; a separated pair out of
+// reach and closing in), they must equal, bit for bit, what pair_geometry and the law returned.
+TEST(ContactList, DerivedArmsAndNormalForceEqualWhatTheLawReturned) {
+  ContactParameters p;
+  p.E_c = 60e9;
+  p.ks_kn = 0.25;
+  p.friction_angle = 0.8;
+  Particles s = row_of_spheres();
+  s.radius[1] = 1.2e-3;
+  struct Case {
+    BondState state;
+    double d_eq, d, tensile_limit, shear_u, rim_tension;
+    FailureMode expected;
+  };
+  const double T = 50.0;  // N
+  const Case cases[] = {
+      {BondState::bonded, 2.2e-3, 2.19e-3, T, 0.0, 0.0, FailureMode::none},        // compressed
+      {BondState::bonded, 2.2e-3, 2.2e-3 + 1e-12, T, 0.0, 0.0, FailureMode::none},  // stretched, intact
+      {BondState::bonded, 2.2e-3, 2.21e-3, T, 0.0, 0.0, FailureMode::tensile},
+      {BondState::bonded, 2.2e-3, 2.19e-3, T, 0.0, 1e9, FailureMode::tensile},      // compressed, torn by its rim
+      {BondState::bonded, 2.2e-3, 2.199e-3, T, 1e-4, 0.0, FailureMode::shear},
+      {BondState::residual, 2.2e-3, 2.19e-3, 0.0, 0.0, 0.0, FailureMode::none},
+      {BondState::cohesionless, 2.2e-3, 2.2001e-3, 0.0, 0.0, 0.0, FailureMode::none},  // stretched: no force
+      {BondState::residual, 2.2e-3, 2.5e-3, 0.0, 0.0, 0.0, FailureMode::none},         // released
+      {BondState::separated, 2.3e-3, 2.4e-3, 0.0, 0.0, 0.0, FailureMode::none},
+      {BondState::separated, 2.3e-3, 2.29e-3, 0.0, 0.0, 0.0, FailureMode::none},       // a late contact
+  };
+  for (std::size_t k = 0; k < std::size(cases); ++k) {
+    const Case& e = cases[k];
+    ContactList c;
+    c.add(p, s, 0, 1, e.d_eq, e.state);
+    c.tensile_force_limit[0] = e.tensile_limit;
+    c.cohesion_force[0] = e.state == BondState::bonded ? 1.0 : 0.0;
+    c.shear_displacement[0] = Vec3(0.0, e.shear_u, 0.0);
+    const PairGeometry g = pair_geometry(Vec3::Zero(), Vec3(e.d, 0.0, 0.0), c.point_fraction[0]);
+    const ReleasedContact released = released_contact(p, s.radius[0], s.radius[1]);
+    double kn = c.kn(0), ks = c.ks(0), tan_phi = c.tan_phi(0);
+    Vec3 no_moment = Vec3::Zero();
+    const ContactForce f = apply_contact_law(
+        ContactStateRef{c.state[0], c.shear_displacement[0], c.equilibrium_distance[0], c.cohesion_force[0], tan_phi,
+                        kn, ks, c.tensile_force_limit[0], no_moment},
+        g, c.tan_phi_residual, released, std::max(e.d_eq, released.equilibrium_distance) + 1e-4, 0.0, 0.0,
+        Vec3::Zero(), BondRimLoad{e.rim_tension, 0.0});
+    c.distance[0] = g.distance;
+    c.failure[0] = f.failure;
+    EXPECT_EQ(f.failure, e.expected) << k;
+    EXPECT_EQ(c.normal_force(0), f.normal_force) << k;
+    EXPECT_EQ(c.arm_a(0), g.arm_a) << k;
+    EXPECT_EQ(c.arm_b(0), g.arm_b) << k;
+  }
 }

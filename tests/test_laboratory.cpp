@@ -257,7 +257,7 @@ TEST(Laboratory, BrazilianDiscCentreCarriesHondrosStress) {
   Eigen::Matrix3d sigma = Eigen::Matrix3d::Zero();
   for (std::size_t k = 0; k < c.size(); ++k) {
     if (c.state[k] == BondState::separated) continue;
-    const Vec3 point = s.position[c.a[k]] + c.arm_a[k] * c.normal[k];
+    const Vec3 point = s.position[c.a[k]] + c.arm_a(k) * c.normal[k];
     if (inside[c.a[k]]) sigma += (point - s.position[c.a[k]]) * (-c.force_on_b[k]).transpose();
     if (inside[c.b[k]]) sigma += (point - s.position[c.b[k]]) * c.force_on_b[k].transpose();
   }

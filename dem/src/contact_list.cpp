@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <type_traits>
 
 namespace dem {
 
@@ -35,9 +34,7 @@ void ContactList::add(const ContactParameters& p, const Particles& s, std::int32
   }
   force_on_b.push_back(Vec3::Zero());
   moment_direction.push_back(Vec3::Zero());
-  arm_a.push_back(0.0);
-  arm_b.push_back(0.0);
-  normal_force.push_back(0.0);
+  distance.push_back(0.0);
   failure.push_back(FailureMode::none);
 }
 
@@ -75,8 +72,9 @@ ContactList bond_within_interaction_range(const ContactParameters& p, const Part
 void merge_neighbours(ContactList& list, const std::vector<PairIndex>& pairs, const ContactParameters& p,
                       const Particles& s) {
   // Where each contact of the merged list comes from: k >= 0 is contact k of the list, -1 - m the
-  // m-th newcomer. The fields are then rebuilt one at a time, so the rebuild costs one field and
-  // this plan beyond the list, not a second list (issue 14: that copy was the memory peak).
+  // m-th newcomer. The fields are then rebuilt one at a time and in place, so the rebuild costs
+  // this plan and the newcomers beyond the list (issue 14: a second list, and then a second copy
+  // of the widest field, were the memory peak).
   list.set_contact_parameters(p);
   ContactList newcomers;
   newcomers.bond_moment_springs = list.bond_moment_springs;
@@ -101,13 +99,18 @@ void merge_neighbours(ContactList& list, const std::vector<PairIndex>& pairs, co
     }
   }
   ContactList::for_each_field_pair(list, newcomers, [&source](auto& field, const auto& fresh) {
-    std::remove_reference_t<decltype(field)> merged;
-    merged.reserve(source.size());
-    for (const std::int64_t e : source) merged.push_back(e >= 0 ? field[e] : fresh[-1 - e]);
-    field.swap(merged);
+    // The survivors keep their order, so they move forward first (entry j from entry >= j), and
+    // then, from the back, to their places between the newcomers (entry m from entry <= m).
+    std::size_t kept = 0;
+    for (const std::int64_t e : source)
+      if (e >= 0) field[kept++] = field[static_cast<std::size_t>(e)];
+    if (field.capacity() < source.size()) field.reserve(source.size() + source.size() / 16);  // rarely: room to grow
+    field.resize(source.size());
+    for (std::size_t m = source.size(); m-- > 0;)
+      field[m] = source[m] >= 0 ? field[--kept] : fresh[static_cast<std::size_t>(-1 - source[m])];
   });
-  // A failure is an event of the step it happened in.
-  std::fill(list.failure.begin(), list.failure.end(), FailureMode::none);
+  // (failure is kept with the rest: it is the last evaluation's outcome, which normal_force(k)
+  // reads, and the next evaluation rewrites it for every contact before log_failures reads it.)
 }
 
 }  // namespace dem

@@ -32,9 +32,7 @@ bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std
   double* __restrict Nrm = c.normal.front().data();
   double* __restrict F = c.force_on_b.front().data();
   double* __restrict M = c.moment_direction.front().data();
-  double* __restrict ArmA = c.arm_a.data();
-  double* __restrict ArmB = c.arm_b.data();
-  double* __restrict Fn = c.normal_force.data();
+  double* __restrict Dist = c.distance.data();
   FailureMode* __restrict Fail = c.failure.data();
   // One contact's elastic step (ia, ib: 3 a, 3 b). Writes to `full_law` whether the full law must
   // take the contact over; returns whether it finished with an overlap past the limit.
@@ -114,9 +112,7 @@ bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std
     M[3 * k] = -(ny * fsz - nz * fsy);
     M[3 * k + 1] = -(nz * fsx - nx * fsz);
     M[3 * k + 2] = -(nx * fsy - ny * fsx);
-    ArmA[k] = arm_a;
-    ArmB[k] = arm_b;
-    Fn[k] = fn;
+    Dist[k] = d;
     return static_cast<std::int64_t>(!full & (fn > overlap_limit * kn * Deq[k]));
   };
 

@@ -93,7 +93,7 @@ void write_contacts_vtu(const std::filesystem::path& path, const Simulation& sim
     const vtkIdType ids[2] = {c.a[k], c.b[k]};
     grid->InsertNextCell(VTK_LINE, 2, ids);
     state->InsertNextValue(static_cast<int>(c.state[k]));
-    fn->InsertNextValue(c.normal_force[k]);
+    fn->InsertNextValue(c.normal_force(k));
   }
   grid->GetCellData()->AddArray(state);
   grid->GetCellData()->AddArray(fn);

@@ -126,8 +126,9 @@ double max_overlap_ratio(const Simulation& sim) {
   const ContactList& c = sim.contacts();
   double worst = 0.0;
   for (std::size_t k = 0; k < c.size(); ++k) {
-    if (c.normal_force[k] <= 0.0) continue;
-    const double overlap = c.normal_force[k] / c.kn(k);
+    const double fn = c.normal_force(k);
+    if (fn <= 0.0) continue;
+    const double overlap = fn / c.kn(k);
     worst = std::max(worst, overlap / std::min(s.radius[c.a[k]], s.radius[c.b[k]]));
   }
   for (const Wall& w : sim.walls())

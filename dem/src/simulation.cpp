@@ -172,8 +172,7 @@ void Simulation::compute_contact_forces() {
       if (c.state[k] == BondState::separated && d2 >= c.equilibrium_distance[k] * c.equilibrium_distance[k]) {
         c.force_on_b[k].setZero();
         c.moment_direction[k].setZero();
-        c.normal_force[k] = 0.0;
-        c.failure[k] = FailureMode::none;
+        c.failure[k] = FailureMode::none;  // (a separated pair's F_n is zero whatever its distance)
         continue;
       }
       const PairGeometry g = pair_geometry(s.position[ia], s.position[ib], c.point_fraction[k]);
@@ -212,9 +211,7 @@ void Simulation::compute_contact_forces() {
           g, tan_phi_r, released, release, cn, cs, v_rel, rim);
       c.force_on_b[k] = f.force_on_b;
       c.moment_direction[k] = g.normal.cross(f.shear_force_on_a);
-      c.arm_a[k] = g.arm_a;
-      c.arm_b[k] = g.arm_b;
-      c.normal_force[k] = f.normal_force;
+      c.distance[k] = g.distance;
       c.failure[k] = f.failure;
       failed = failed || f.failure != FailureMode::none;
       // (D_eq - d) / D_eq > limit, without a division in the loop
@@ -237,10 +234,10 @@ void Simulation::gather_forces() {
       const std::int32_t k = entry >> 1;
       if (entry & 1) {  // sphere is b
         f += c.force_on_b[k];
-        t += c.arm_b[k] * c.moment_direction[k];  // Eq. 3: M_B = r_BC x F_s(B)
+        t += c.arm_b(k) * c.moment_direction[k];  // Eq. 3: M_B = r_BC x F_s(B)
       } else {
         f -= c.force_on_b[k];
-        t += c.arm_a[k] * c.moment_direction[k];  // Eq. 3: M_A = r_AC x F_s(A)
+        t += c.arm_a(k) * c.moment_direction[k];  // Eq. 3: M_A = r_AC x F_s(A)
       }
     }
     s.force[i] = f;
@@ -302,7 +299,7 @@ void Simulation::log_failures() {
   for (std::size_t k = 0; k < c.size(); ++k) {
     const FailureMode m = c.failure[k];
     if (m == FailureMode::none) continue;
-    const Vec3 point = particles_.position[c.a[k]] + c.arm_a[k] * c.normal[k];
+    const Vec3 point = particles_.position[c.a[k]] + c.arm_a(k) * c.normal[k];
     failures_.push_back({step_, time_, c.a[k], c.b[k], m, point});
     ++failure_counts_[static_cast<int>(m)];
     if (m == FailureMode::tensile || m == FailureMode::shear) {
@@ -371,8 +368,9 @@ Energy Simulation::energy() const {
   const ContactList& c = contacts_;
   for (std::size_t k = 0; k < c.size(); ++k) {
     if (c.state[k] == BondState::separated) continue;
-    if (c.state[k] != BondState::bonded && c.normal_force[k] <= 0.0) continue;
-    e.normal_spring += 0.5 * c.normal_force[k] * c.normal_force[k] / c.kn(k);
+    const double fn = c.normal_force(k);
+    if (c.state[k] != BondState::bonded && fn <= 0.0) continue;
+    e.normal_spring += 0.5 * fn * fn / c.kn(k);
     e.shear_spring += 0.5 * c.ks(k) * c.shear_displacement[k].squaredNorm();
     if (bond_moments_ && c.state[k] == BondState::bonded) {
       const double twist = c.bond_moment[k].dot(c.normal[k]);
@@ -418,16 +416,17 @@ double Simulation::unbalanced_force_ratio() const {
 
 double Simulation::max_contact_strain() const {
   double worst = 0.0;
-  for (std::size_t k = 0; k < contacts_.size(); ++k)
-    if (contacts_.normal_force[k] > 0.0)
-      worst = std::max(worst, contacts_.normal_force[k] / (contacts_.kn(k) * contacts_.equilibrium_distance[k]));
+  for (std::size_t k = 0; k < contacts_.size(); ++k) {
+    const double fn = contacts_.normal_force(k);
+    if (fn > 0.0) worst = std::max(worst, fn / (contacts_.kn(k) * contacts_.equilibrium_distance[k]));
+  }
   return worst;
 }
 
 double Simulation::mean_coordination() const {
   std::size_t n = 0;
   for (std::size_t k = 0; k < contacts_.size(); ++k)
-    if (contacts_.state[k] == BondState::bonded || contacts_.normal_force[k] > 0.0) ++n;
+    if (contacts_.state[k] == BondState::bonded || contacts_.normal_force(k) > 0.0) ++n;
   return 2.0 * static_cast<double>(n) / static_cast<double>(particles_.size());
 }
 

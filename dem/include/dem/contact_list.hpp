@@ -32,10 +32,9 @@ struct ContactList {
 
   // Results of the last force evaluation, gathered onto the spheres afterwards.
   std::vector<Vec3> force_on_b;
-  std::vector<Vec3> moment_direction;        // n x (shear force on A); torque on A = arm_a * this
-  std::vector<double> arm_a, arm_b;
-  std::vector<double> normal_force;          // F_n, compression positive
-  std::vector<FailureMode> failure;          // failure in the last step
+  std::vector<Vec3> moment_direction;        // n x (shear force on A); torque on A = arm_a(k) * this
+  std::vector<double> distance;              // |AB| at the last evaluation, m (what the arms and F_n follow from)
+  std::vector<FailureMode> failure;          // failure in the last evaluation
 
   // K_n, K_s and tan(phi) are not stored: they follow from D_eq and the state by the contact
   // parameters the list was made with (contact_properties, released_contact: Sec. 2.1, 4.1), which
@@ -52,6 +51,18 @@ struct ContactList {
   double tan_phi(std::size_t k) const {
     return state[k] == BondState::bonded || state[k] == BondState::cohesionless ? tan_phi_intact : tan_phi_residual;
   }
+  // The lever arms |AC| and |BC| of Eq. 3 and the normal force of Eq. 1 at the last evaluation are
+  // not stored either: they follow from its distance with pair_geometry's and apply_contact_law's
+  // expressions (bit for bit; 16 bytes a contact, issue 14). F_n is what the law returned: zero
+  // for a separated pair and in the step a bond failed in tension (its force drops to zero, Eq.
+  // 4), compression only for a broken contact, either sign for a bond.
+  double arm_a(std::size_t k) const { return distance[k] * point_fraction[k]; }
+  double arm_b(std::size_t k) const { return distance[k] - arm_a(k); }
+  double normal_force(std::size_t k) const {
+    if (state[k] == BondState::separated || failure[k] == FailureMode::tensile) return 0.0;
+    const double fn = kn(k) * (equilibrium_distance[k] - distance[k]);
+    return state[k] == BondState::bonded || fn > 0.0 ? fn : 0.0;
+  }
 
   // Every per-contact field, in checkpoint order: clear, reserve, copy and the checkpoint derive
   // from these lists, so a new field is declared in the struct and here, nowhere else.
@@ -60,8 +71,7 @@ struct ContactList {
                            &ContactList::tensile_force_limit, &ContactList::cohesion_force,
                            &ContactList::point_fraction, &ContactList::state,
                            &ContactList::shear_displacement, &ContactList::normal, &ContactList::force_on_b,
-                           &ContactList::moment_direction, &ContactList::arm_a, &ContactList::arm_b,
-                           &ContactList::normal_force, &ContactList::failure);
+                           &ContactList::moment_direction, &ContactList::distance, &ContactList::failure);
   }
   static constexpr auto bond_moment_fields() {
     return std::make_tuple(&ContactList::bending_stiffness, &ContactList::twisting_stiffness,

@@ -23,7 +23,7 @@
 namespace dem {
 
 // Contacts [k0, k1) of `c`. For each: either its new shear displacement, normal, force_on_b,
-// moment_direction, arms, normal_force and failure (none) are written and needs_full_law[k] = 0,
+// moment_direction, distance and failure (none) are written and needs_full_law[k] = 0,
 // or its history (shear displacement, normal, state) is left as it was, needs_full_law[k] = 1,
 // and its outputs (force_on_b ... failure) hold scratch values the full law must overwrite.
 // Returns whether a finished contact's overlap passed overlap_limit (as the full path's check).
