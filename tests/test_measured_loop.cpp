@@ -9,10 +9,12 @@
 #include "calibration/modulus_evidence.hpp"
 #include "dem/effects.hpp"
 #include "dem/input.hpp"
+#include "dem/random.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -194,6 +196,57 @@ TEST(NextSearchValues, BracketsThenTakesTheParabolasVertex) {
   next = next_search_values({{0.3, 2.0}, {0.5, 1.0}}, 0.0, 0.6, 0.03);
   EXPECT_NEAR(next[0], 0.6, 1e-12);
   EXPECT_THROW(next_search_values({}, 0.0, 1.0, 0.1), std::invalid_argument);
+}
+
+// The sd of a searched value, on a noisy parabola chi2 = C/2 (u - u0)^2 + noise, searched as the
+// loop searches (the effect off at u = 0 and the probe tried, then four values by
+// next_search_values, least step 0.05): u0 moves between datasets by the data's noise (sd
+// sqrt(2 / C)) and every value tried is a realization with chi2 noise of sd s. With s = 0 the
+// curvature's sd covers the chosen value's error at one sd as often as a normal error (68%);
+// with s = 4 (the loop's 300-sphere specimens) the curvature alone covers it far less often,
+// and fitted_value_sd restores the coverage.
+TEST(FittedValueSd, CoversTheChosenValuesErrorWhenChi2ItselfScatters) {
+  auto coverage = [](double C, double s, bool widened) {
+    dem::Random rng(7);
+    int covered = 0, bounded = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+      const double u0 = 0.5 + std::sqrt(2.0 / C) * rng.normal();
+      auto chi2 = [&](double u) { return 0.5 * C * (u - u0) * (u - u0) + s * rng.normal(); };
+      std::vector<std::pair<double, double>> tried{{0.0, chi2(0.0)}};
+      const double probe = rng.uniform(0.2, 0.8);
+      tried.emplace_back(probe, chi2(probe));
+      for (int k = 0; k < 4; ++k) {
+        bool added = false;
+        for (double u : next_search_values(tried, 0.0, 1.0, 0.05)) {
+          if (std::any_of(tried.begin(), tried.end(), [&](const auto& t) { return std::abs(t.first - u) < 0.025; })) continue;
+          tried.emplace_back(u, chi2(u));
+          added = true;
+          break;
+        }
+        if (!added) break;
+      }
+      const auto best = *std::min_element(tried.begin(), tried.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
+      const double sd = widened ? fitted_value_sd(tried, s) : curvature_sd(tried);
+      if (!std::isfinite(sd)) continue;
+      ++bounded;
+      covered += std::abs(best.first - 0.5) < sd;
+    }
+    EXPECT_GT(bounded, 2700);
+    return static_cast<double>(covered) / bounded;
+  };
+  const double exact_800 = coverage(800.0, 0.0, true), exact_3000 = coverage(3000.0, 0.0, true);
+  const double curvature = coverage(800.0, 4.0, false), widened = coverage(800.0, 4.0, true);
+  std::printf("coverage at one sd: s = 0: %.3f (C 800), %.3f (C 3000); s = 4, C 800: curvature %.3f, widened %.3f\n", exact_800,
+              exact_3000, curvature, widened);
+  EXPECT_NEAR(exact_800, 0.68, 0.04);
+  EXPECT_NEAR(exact_3000, 0.68, 0.04);
+  EXPECT_LT(curvature, 0.5);
+  EXPECT_GT(widened, 0.6);
+  EXPECT_LT(widened, 0.85);
+  EXPECT_NEAR(fitted_value_sd({{0.0, 9.0}, {0.5, 1.0}, {1.0, 9.0}}, 3.0), 2.0 * curvature_sd({{0.0, 9.0}, {0.5, 1.0}, {1.0, 9.0}}), 1e-12);
+  EXPECT_NEAR(curvature_sd({{0.0, 9.0}, {0.5, 1.0}, {1.0, 9.0}}), std::sqrt(2.0 / 64.0), 1e-12);  // C = 64
+  EXPECT_TRUE(std::isnan(curvature_sd({{0.0, 1.0}, {0.5, 2.0}})));  // the best at an end: not bounded
+  EXPECT_THROW(fitted_value_sd({{0.0, 1.0}}, -1.0), std::invalid_argument);
 }
 
 // A candidate is judged against the best of the null runs, not the base run: one that beats the

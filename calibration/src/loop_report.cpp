@@ -76,6 +76,7 @@ json to_json(const LoopOutcome& o) {
     json path = json::array();
     for (const auto& [v, c] : f.path) path.push_back({v, c});
     fits.push_back({{"effect", f.effect}, {"parameter", f.parameter}, {"value", f.value}, {"sigma", or_null(f.sigma)},
+                    {"sigma_curvature", or_null(f.sigma_curvature)}, {"chi2_scatter_sd", or_null(f.chi2_scatter_sd)},
                     {"strength_scale", f.strength_scale}, {"E_c_scale", f.E_scale}, {"bic", f.bic}, {"delta_bic", f.delta_bic},
                     {"null_chi2", f.null_chi2}, {"null_held_out_chi2", f.null_held_out_chi2},
                     {"held_out_better", f.held_out_better}, {"within_noise", f.within_noise}, {"accepted", f.accepted},
@@ -186,12 +187,15 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
        << "The null each candidate is judged against: the lowest chi2 of the base's realizations at the fitted base (";
     for (std::size_t k = 0; k < o.base_realization_chi2.size(); ++k) md << (k ? ", " : "") << f4(o.base_realization_chi2[k]);
     md << ") and of the base at the candidate's scales, both with the base's scatter. An accepted candidate's residual is "
-       << "noise when its chi2 with its own scatter (four realizations at its value) is below the 95% point.\n\n"
+       << "noise when its chi2 with its own scatter (four realizations at its value) is below the 95% point. A value's sd is "
+       << "the chi2 curvature's (Delta chi2 = 1) widened by the scatter of chi2 between realizations (sd s): x sqrt(1 + s) "
+       << "(calibration::fitted_value_sd).\n\n"
        << "| effect | value | sd | E_c x, strengths x | chi2 all (base " << f4(o.base.all.value) << ") | null chi2 all | chi2 held out (base "
        << f4(o.base.held_out.value) << ") | null held out | delta BIC | accepted | chi2 with its own scatter | within noise |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const CandidateFit& f : o.fits)
-      md << "| " << f.effect << " | " << f4(f.value) << " | " << (std::isfinite(f.sigma) ? f4(f.sigma) : "-") << " | "
-         << f4(f.E_scale) << ", " << f4(f.strength_scale) << " | " << f4(f.run.all.value) << " | " << f4(f.null_chi2) << " | "
+      md << "| " << f.effect << " | " << f4(f.value) << " | " << (std::isfinite(f.sigma) ? f4(f.sigma) : "-")
+         << (std::isfinite(f.sigma_curvature) ? " (curvature " + f4(f.sigma_curvature) + ", s " + f4(f.chi2_scatter_sd) + ")" : std::string())
+         << " | " << f4(f.E_scale) << ", " << f4(f.strength_scale) << " | " << f4(f.run.all.value) << " | " << f4(f.null_chi2) << " | "
          << f4(f.run.held_out.value) << " | " << f4(f.null_held_out_chi2) << " | " << f4(f.delta_bic) << " | "
          << (f.accepted ? "yes" : "no") << " | " << (f.own_scatter_chi2.empty() ? "-" : f4(f.own_scatter_chi2.front())) << " | "
          << (f.within_noise ? "yes" : "no") << " |\n";

@@ -551,23 +551,36 @@ private:
     f.strength_scale = best->scale.strength;
     f.E_scale = best->scale.E;
     f.run = best->run;
-    for (const Tried& t : tried) f.path.emplace_back(from_u(t.u), t.chi2);
-    std::sort(f.path.begin(), f.path.end());
-    // 1-sd from the curvature of chi2 at the best value (Delta chi2 = 1), through its neighbours.
-    std::vector<const Tried*> by_u;
-    for (const Tried& t : tried) by_u.push_back(&t);
-    std::sort(by_u.begin(), by_u.end(), [](const Tried* x, const Tried* y) { return x->u < y->u; });
-    for (std::size_t i = 1; i + 1 < by_u.size(); ++i) {
-      if (by_u[i] != &*best) continue;
-      const double x0 = by_u[i - 1]->u, x1 = by_u[i]->u, x2 = by_u[i + 1]->u;
-      const double f0 = by_u[i - 1]->chi2, f1 = by_u[i]->chi2, f2 = by_u[i + 1]->chi2;
-      const double curvature = 2.0 * ((f2 - f1) / (x2 - x1) - (f1 - f0) / (x1 - x0)) / (x2 - x0);
-      if (curvature > 0.0) {
-        const double su = std::sqrt(2.0 / curvature);
-        f.sigma = c.log_scale ? f.value * su : su;
-      }
+    for (const Tried& t : tried) {
+      f.path.emplace_back(from_u(t.u), t.chi2);
+      f.search.emplace_back(t.u, t.chi2);
     }
+    std::sort(f.path.begin(), f.path.end());
+    set_sigma(f, chi2_scatter_sd(realizations_, noise_));  // the base's scatter until its own is measured
     return f;
+  }
+
+  // The sd of the fit tests' chi2 over realizations, each scored with `noise` (the search's).
+  double chi2_scatter_sd(std::vector<LoopRun> runs, const Noise& noise) const {
+    std::vector<double> chi2;
+    for (LoopRun& r : runs) {
+      score(r, noise);
+      chi2.push_back(r.fit.value);
+    }
+    if (chi2.size() < 2) return NAN;
+    double mean = 0.0, var = 0.0;
+    for (double x : chi2) mean += x / static_cast<double>(chi2.size());
+    for (double x : chi2) var += (x - mean) * (x - mean) / static_cast<double>(chi2.size() - 1);
+    return std::sqrt(var);
+  }
+
+  // f.sigma from its search (fitted_value_sd) with chi2's scatter `s`, in the parameter's units.
+  void set_sigma(CandidateFit& f, double s) const {
+    const bool log_scale = effect_candidate(f.effect).log_scale;
+    auto to_value = [&](double su) { return log_scale ? f.value * su : su; };
+    f.chi2_scatter_sd = s;
+    f.sigma_curvature = to_value(curvature_sd(f.search));
+    f.sigma = to_value(fitted_value_sd(f.search, std::isfinite(s) ? s : 0.0));
   }
 
   // Whether the residual an accepted candidate leaves is noise, asked with its own noise: the
@@ -591,6 +604,8 @@ private:
       f.own_scatter_chi2.push_back(r.all.value);
     }
     f.within_noise = f.own_scatter_chi2.front() <= chi_square_95(runs.front().all.segments);
+    // The search scored its values with the base's scatter: chi2's own scatter at the value, so.
+    set_sigma(f, chi2_scatter_sd(runs, noise_));
   }
 
   void add() {
@@ -689,6 +704,25 @@ std::vector<double> next_search_values(const std::vector<std::pair<double, doubl
   }
   for (double& u : next) u = std::clamp(u, ulo, uhi);
   return next;
+}
+
+double curvature_sd(const std::vector<std::pair<double, double>>& tried) {
+  std::vector<std::pair<double, double>> by_u = tried;
+  std::sort(by_u.begin(), by_u.end());
+  std::size_t ib = 0;
+  for (std::size_t i = 1; i < by_u.size(); ++i)
+    if (by_u[i].second < by_u[ib].second) ib = i;
+  if (ib == 0 || ib + 1 >= by_u.size()) return NAN;
+  const auto [x0, f0] = by_u[ib - 1];
+  const auto [x1, f1] = by_u[ib];
+  const auto [x2, f2] = by_u[ib + 1];
+  const double curvature = 2.0 * ((f2 - f1) / (x2 - x1) - (f1 - f0) / (x1 - x0)) / (x2 - x0);
+  return curvature > 0.0 ? std::sqrt(2.0 / curvature) : NAN;
+}
+
+double fitted_value_sd(const std::vector<std::pair<double, double>>& tried, double chi2_scatter_sd) {
+  if (!(chi2_scatter_sd >= 0.0)) throw std::invalid_argument("fitted_value_sd: the scatter of chi2 must be >= 0");
+  return curvature_sd(tried) * std::sqrt(1.0 + chi2_scatter_sd);
 }
 
 void judge_candidate(CandidateFit& f, const std::vector<LoopRun>& null, int segments, bool has_held_out) {

@@ -38,7 +38,8 @@
 //    best of its realizations at the fitted base and of the base at the candidate's scales: a
 //    search that keeps the best of its values keeps the best of as many realizations, and a
 //    candidate must not win by the extra re-fit of the scales alone), all with the base's scatter.
-//    A candidate is attributed only when it lowers the BIC, does not worsen the held-out tests, and
+//    The value's sd is chi2's curvature along the search widened by chi2's own scatter between
+//    realizations (fitted_value_sd). A candidate is attributed only when it lowers the BIC, does not worsen the held-out tests, and
 //    leaves a residual its own noise explains (chi2 with the scatter of four realizations at its
 //    value below the 95% point: an effect can change the model's chaos); otherwise the loop says
 //    "unexplained" and shows the best partial candidate.
@@ -105,7 +106,11 @@ struct CandidateScore {
 struct CandidateFit {
   std::string effect, parameter;
   double value = 0.0;
-  double sigma = NAN;                // 1-sd of the value from the chi2 curvature (NaN: not bounded)
+  // 1-sd of the value (NaN: not bounded): fitted_value_sd of the search with the model's scatter
+  // of chi2 at the value (its own realizations when accepted, else the base's).
+  double sigma = NAN;
+  double sigma_curvature = NAN;      // the part of the data's noise alone (Delta chi2 = 1)
+  double chi2_scatter_sd = NAN;      // the sd of chi2 on the fit tests between realizations
   double strength_scale = 1.0;       // of c and T at the value, relative to the base fit
   double E_scale = 1.0;              // of E_c at the value, relative to the base fit
   LoopRun run;                       // at the fitted value
@@ -122,6 +127,7 @@ struct CandidateFit {
   std::vector<double> own_scatter_chi2;
   bool accepted = false;
   std::vector<std::pair<double, double>> path;  // (value, chi2 on the fit tests)
+  std::vector<std::pair<double, double>> search;  // the same in the search's coordinate u
 };
 
 struct LoopOutcome {
@@ -164,6 +170,20 @@ struct LoopOutcome {
 // narrower interval beside the best (at a bound of the range: the middle towards its neighbour).
 std::vector<double> next_search_values(const std::vector<std::pair<double, double>>& tried, double ulo, double uhi,
                                        double min_step);
+
+// The 1-sd of the value a search chose (the least chi2 of `tried`, (u, chi2) as above), in u: the
+// curvature C of chi2 there, through the best and its neighbours on either side, read by Delta
+// chi2 = 1 (sqrt(2 / C): the data's noise), widened by the scatter of chi2 itself (sd s between
+// realizations of the model at one value: a 300-sphere specimen is chaotic). Every value the
+// search tries is another realization, so the least chi2 picks at random among the values whose
+// expected chi2 lies within about s of the minimum, |u - u*| < sqrt(2 s / C); the two add in
+// variance: sqrt(2 (1 + s) / C). (On a noisy parabola searched by next_search_values, five
+// values, it covers the chosen value's error at one sd 69% of the time at s = 4, where the
+// curvature alone covers it 42% (tested); over Delta chi2 = 1 widths of 0.3-1x the search's
+// least step and s up to 9, 58-96% against 22-66%.)
+// NaN when the best has no neighbour on one side or the curvature is not positive.
+double curvature_sd(const std::vector<std::pair<double, double>>& tried);
+double fitted_value_sd(const std::vector<std::pair<double, double>>& tried, double chi2_scatter_sd);
 
 // The add step's judgement of a fitted candidate `f` (its run at the fitted value; one parameter
 // more than the base) against `null`, the base's runs it must beat (its realizations at the fitted
