@@ -43,7 +43,7 @@ void ContactList::set_contact_parameters(const ContactParameters& p) {
   E_c = p.E_c;
   ks_kn = p.ks_kn;
   tan_phi_intact = std::tan(p.friction_angle);
-  tan_phi_residual = std::tan(p.residual_friction_ratio * p.friction_angle);
+  tan_phi_residual = std::tan(residual_friction_angle(p));
 }
 
 void ContactList::enable_bond_moments() {

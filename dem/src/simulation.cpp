@@ -35,8 +35,6 @@ Simulation::Simulation(Particles particles, ContactList contacts, const Paramete
   r_min_ = *std::min_element(particles_.radius.begin(), particles_.radius.end());
   // A bonded specimen barely moves, so a thin skin is rebuilt rarely and keeps few idle pairs.
   skin_ = 0.1 * r_min_;
-  const double phi_r = parameters_.contact.residual_friction_ratio * parameters_.contact.friction_angle;
-  tan_phi_residual_ = std::tan(phi_r);
   find_bond_moments();
   refresh_neighbours();
   update_time_step();
@@ -142,7 +140,7 @@ void Simulation::compute_contact_forces() {
   const Particles& s = particles_;
   ContactList& c = contacts_;
   const double dt = dt_;
-  const double tan_phi_r = tan_phi_residual_;
+  const double tan_phi_r = c.tan_phi_residual;  // the list's, from the parameters of its last rebuild
   const ContactParameters& cp = parameters_.contact;
   const double beta_n = cp.damping_normal, beta_s = cp.damping_shear;
   const bool dashpots = beta_n > 0.0 || beta_s > 0.0;

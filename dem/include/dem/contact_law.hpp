@@ -85,6 +85,10 @@ struct ContactProperties {
   double tan_phi;
 };
 
+// Section 2.3: after a shear failure the friction angle drops to the residual phi_r, a fixed
+// fraction of phi (30% in the paper's calibration, Sec. 4.3).
+inline double residual_friction_angle(const ContactParameters& p) { return p.residual_friction_ratio * p.friction_angle; }
+
 inline ContactProperties contact_properties(const ContactParameters& p, double ra, double rb,
                                             double equilibrium_distance, BondState state) {
   ContactProperties c;
@@ -95,9 +99,7 @@ inline ContactProperties contact_properties(const ContactParameters& p, double r
   c.tensile_force_limit = bonded ? p.tensile_strength * area : 0.0;
   c.cohesion_force = bonded ? p.cohesion * area : 0.0;
   const double phi =
-      state == BondState::residual || state == BondState::separated
-          ? p.residual_friction_ratio * p.friction_angle
-          : p.friction_angle;
+      state == BondState::residual || state == BondState::separated ? residual_friction_angle(p) : p.friction_angle;
   c.tan_phi = std::tan(phi);
   return c;
 }

@@ -150,7 +150,6 @@ private:
   bool auto_time_step_ = true;  // re-estimate the step at every neighbour rebuild
   double time_ = 0.0;
   std::int64_t step_ = 0;
-  double tan_phi_residual_ = 0.0;
   bool overlap_exceeded_ = false;
   bool any_failure_ = false;
   bool non_finite_ = false;
