@@ -604,7 +604,7 @@ private:
       f.own_scatter_chi2.push_back(r.all.value);
     }
     f.within_noise = f.own_scatter_chi2.front() <= chi_square_95(runs.front().all.segments);
-    // The search scored its values with the base's scatter: chi2's own scatter at the value, so.
+    // chi2's own scatter at the value, each realization scored as the search scored its values.
     set_sigma(f, chi2_scatter_sd(runs, noise_));
   }
 
