@@ -567,11 +567,7 @@ private:
       score(r, noise);
       chi2.push_back(r.fit.value);
     }
-    if (chi2.size() < 2) return NAN;
-    double mean = 0.0, var = 0.0;
-    for (double x : chi2) mean += x / static_cast<double>(chi2.size());
-    for (double x : chi2) var += (x - mean) * (x - mean) / static_cast<double>(chi2.size() - 1);
-    return std::sqrt(var);
+    return std::sqrt(sample_moments(chi2).variance);  // NaN for fewer than two
   }
 
   // f.sigma from its search (fitted_value_sd) with chi2's scatter `s`, in the parameter's units.

@@ -1,6 +1,7 @@
 #include "calibration/strength_calibration.hpp"
 
 #include "calibration/job_pool.hpp"
+#include "calibration/model_scatter.hpp"
 #include "dem/bonded_specimen.hpp"
 #include "dem/input.hpp"
 #include "dem/laboratory_test.hpp"
@@ -173,14 +174,7 @@ void run_nlopt(const StrengthCalibrationSettings& s, const dem::Particles& packi
 }
 
 // With the n - 1 divisor; NaN for fewer than two values (the budget can end the scatter early).
-double sample_standard_deviation(const std::vector<double>& v) {
-  const double n = static_cast<double>(v.size());
-  if (v.size() < 2) return NAN;
-  double mean = 0.0, sum = 0.0;
-  for (const double x : v) mean += x / n;
-  for (const double x : v) sum += (x - mean) * (x - mean);
-  return std::sqrt(sum / (n - 1.0));
-}
+double sample_standard_deviation(const std::vector<double>& v) { return std::sqrt(sample_moments(v).variance); }
 
 }  // namespace
 
