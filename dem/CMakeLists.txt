@@ -21,6 +21,7 @@ add_library(dem
   src/test_protocol.cpp
   src/axial_loading.cpp
   src/wall.cpp
+  src/work_split.cpp
 )
 target_include_directories(dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX rockdem_flags)

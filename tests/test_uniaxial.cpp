@@ -87,7 +87,7 @@ TEST(Uniaxial, HalvingTheStrainRateChangesTheCurveAndStrengthLittle) {
   EXPECT_NEAR(rb.axial.macro.peak_stress / ra.axial.macro.peak_stress, 1.0, 0.05);
 }
 
-TEST(Determinism, OneAndTwoThreadsGiveIdenticalForces) {
+TEST(Determinism, OneTwoAndThreeThreadsGiveIdenticalForces) {
   const Parameters p = small_specimen();
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
@@ -98,11 +98,16 @@ TEST(Determinism, OneAndTwoThreadsGiveIdenticalForces) {
     return std::make_pair(sim->particles().force, sim->failures().size());
   };
   const auto one = run(1);
-  const auto two = run(2);
+  // Two threads, and three on two cores: their shares of the loops follow their measured speeds
+  // (work_split.hpp) and so differ from run to run, which must change nothing.
+  for (const int threads : {2, 3}) {
+    const auto many = run(threads);
+    ASSERT_EQ(one.first.size(), many.first.size());
+    EXPECT_EQ(one.second, many.second) << threads << " threads";
+    for (std::size_t i = 0; i < one.first.size(); ++i)
+      EXPECT_EQ(one.first[i], many.first[i]) << "particle " << i << ", " << threads << " threads";
+  }
   omp_set_num_threads(omp_get_num_procs());
-  ASSERT_EQ(one.first.size(), two.first.size());
-  EXPECT_EQ(one.second, two.second);
-  for (std::size_t i = 0; i < one.first.size(); ++i) EXPECT_EQ(one.first[i], two.first[i]) << "particle " << i;
 }
 
 TEST(Instability, TooLargeATimeStepStopsWithAMessage) {

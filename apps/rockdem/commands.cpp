@@ -378,6 +378,25 @@ int bench(const CommonOptions& o, const BenchOptions& b) {
             {"neighbour_s", tm.neighbour_s},
             {"neighbour_rebuilds", sim->n_neighbour_rebuilds()},
             {"time_step_s", sim->time_step()}};
+    // Each thread's share of the step's loops, as sized by its measured speed (work_split.hpp):
+    // unequal shares mean the cores ran this code at unequal speeds.
+    json shares = json::object();
+    for (const auto& [name, split] : {std::pair<const char*, const dem::WorkSplit*>{"contacts", &sim->contact_split()},
+                                      {"spheres", &sim->sphere_split()}}) {
+      json row = json::array();
+      for (int k = 0; k < t; ++k) row.push_back(split->share(k));
+      shares[name] = row;
+    }
+    last["thread_shares"] = shares;
+    if (t > 1) {
+      std::cout << "        thread shares:";
+      for (const auto& [name, row] : shares.items()) {
+        std::cout << " " << name;
+        for (const auto& v : row) std::cout << " " << std::setprecision(3) << v.get<double>();
+        std::cout << ";";
+      }
+      std::cout << "\n";
+    }
     std::size_t contact_bytes = 0;  // the per-contact fields in use
     dem::ContactList::for_each_field(sim->contacts(),
                                      [&contact_bytes](const auto& field) { contact_bytes += sizeof(field[0]); });

@@ -158,64 +158,74 @@ void Simulation::compute_contact_forces() {
   std::uint8_t* flags = needs_full_law_.data();
   constexpr std::int64_t block = 256;
   const std::int64_t n_blocks = (nc + block - 1) / block;
-#pragma omp parallel for schedule(static) reduction(|| : failed, overlapped)
-  for (std::int64_t blk = 0; blk < n_blocks; ++blk) {
-    const std::int64_t k0 = blk * block, k1 = std::min(nc, k0 + block);
-    if (kernel) overlapped = intact_bond_forces(s, c, k0, k1, dt, overlap_limit, flags) || overlapped;
-    for (std::int64_t k = k0; k < k1; ++k) {
-      if (kernel && !flags[k]) continue;
-      const int ia = c.a[k], ib = c.b[k];
-      const Vec3 ab = s.position[ib] - s.position[ia];
-      const double d2 = ab.squaredNorm();
-      if (c.state[k] == BondState::separated && d2 >= c.equilibrium_distance[k] * c.equilibrium_distance[k]) {
-        c.force_on_b[k].setZero();
-        c.moment_direction[k].setZero();
-        c.failure[k] = FailureMode::none;  // (a separated pair's F_n is zero whatever its distance)
-        continue;
+  int team = 1;
+  // Each thread takes one contiguous run of blocks, sized by its measured speed (work_split.hpp).
+#pragma omp parallel reduction(|| : failed, overlapped)
+  {
+    const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
+    if (thread == 0) team = threads;
+    const double started = omp_get_wtime();
+    const auto [blk0, blk1] = contact_split_.range(thread, threads, n_blocks);
+    for (std::int64_t blk = blk0; blk < blk1; ++blk) {
+      const std::int64_t k0 = blk * block, k1 = std::min(nc, k0 + block);
+      if (kernel) overlapped = intact_bond_forces(s, c, k0, k1, dt, overlap_limit, flags) || overlapped;
+      for (std::int64_t k = k0; k < k1; ++k) {
+        if (kernel && !flags[k]) continue;
+        const int ia = c.a[k], ib = c.b[k];
+        const Vec3 ab = s.position[ib] - s.position[ia];
+        const double d2 = ab.squaredNorm();
+        if (c.state[k] == BondState::separated && d2 >= c.equilibrium_distance[k] * c.equilibrium_distance[k]) {
+          c.force_on_b[k].setZero();
+          c.moment_direction[k].setZero();
+          c.failure[k] = FailureMode::none;  // (a separated pair's F_n is zero whatever its distance)
+          continue;
+        }
+        const PairGeometry g = pair_geometry(s.position[ia], s.position[ib], c.point_fraction[k]);
+        const Vec3 &va = s.velocity[ia], &vb = s.velocity[ib];
+        const Vec3 &wa = s.angular_velocity[ia], &wb = s.angular_velocity[ib];
+        if (c.state[k] != BondState::separated)
+          advance_shear_displacement(c.shear_displacement[k], c.normal[k], g.normal, g.arm_a, g.arm_b, va, vb, wa, wb, dt);
+        BondRimLoad rim;
+        if (moments && c.state[k] == BondState::bonded)
+          rim = advance_bond_moment(c.bond_moment[k], c.normal[k], g.normal, wa, wb, dt, c.bending_stiffness[k],
+                                    c.twisting_stiffness[k], c.rim_moment_factor[k]);
+        c.normal[k] = g.normal;
+        double cn = 0.0, cs = 0.0;
+        Vec3 v_rel = Vec3::Zero();
+        if (dashpots) {
+          const double m_eff = s.mass[ia] * s.mass[ib] / (s.mass[ia] + s.mass[ib]);
+          cn = 2.0 * beta_n * std::sqrt(m_eff * c.kn(k));
+          cs = 2.0 * beta_s * std::sqrt(m_eff * c.ks(k));
+          v_rel = contact_relative_velocity(g.normal, g.arm_a, g.arm_b, va, vb, wa, wb);
+        }
+        // Only unbonded contacts can be released; bonds need neither distance.
+        ReleasedContact released{0.0, 0.0, 0.0};
+        double release = 0.0;
+        if (c.state[k] != BondState::bonded) {
+          released = released_contact(cp, s.radius[ia], s.radius[ib]);
+          release = std::max(c.equilibrium_distance[k], released.equilibrium_distance);
+        }
+        Vec3 no_bond_moment = Vec3::Zero();  // a list without the bond-moment fields
+        // K_n, K_s, tan(phi) as the list derives them; what the law writes to them on a release or a
+        // failure follows again from the new D_eq and state (ContactList), so it is not kept.
+        double kn = c.kn(k), ks = c.ks(k), tan_phi = c.tan_phi(k);
+        const ContactForce f = apply_contact_law(
+            ContactStateRef{c.state[k], c.shear_displacement[k], c.equilibrium_distance[k], c.cohesion_force[k],
+                            tan_phi, kn, ks, c.tensile_force_limit[k],
+                            c.bond_moment_springs ? c.bond_moment[k] : no_bond_moment},
+            g, tan_phi_r, released, release, cn, cs, v_rel, rim);
+        c.force_on_b[k] = f.force_on_b;
+        c.moment_direction[k] = g.normal.cross(f.shear_force_on_a);
+        c.distance[k] = g.distance;
+        c.failure[k] = f.failure;
+        failed = failed || f.failure != FailureMode::none;
+        // (D_eq - d) / D_eq > limit, without a division in the loop
+        overlapped = overlapped || f.normal_force > overlap_limit * c.kn(k) * c.equilibrium_distance[k];
       }
-      const PairGeometry g = pair_geometry(s.position[ia], s.position[ib], c.point_fraction[k]);
-      const Vec3 &va = s.velocity[ia], &vb = s.velocity[ib];
-      const Vec3 &wa = s.angular_velocity[ia], &wb = s.angular_velocity[ib];
-      if (c.state[k] != BondState::separated)
-        advance_shear_displacement(c.shear_displacement[k], c.normal[k], g.normal, g.arm_a, g.arm_b, va, vb, wa, wb, dt);
-      BondRimLoad rim;
-      if (moments && c.state[k] == BondState::bonded)
-        rim = advance_bond_moment(c.bond_moment[k], c.normal[k], g.normal, wa, wb, dt, c.bending_stiffness[k],
-                                  c.twisting_stiffness[k], c.rim_moment_factor[k]);
-      c.normal[k] = g.normal;
-      double cn = 0.0, cs = 0.0;
-      Vec3 v_rel = Vec3::Zero();
-      if (dashpots) {
-        const double m_eff = s.mass[ia] * s.mass[ib] / (s.mass[ia] + s.mass[ib]);
-        cn = 2.0 * beta_n * std::sqrt(m_eff * c.kn(k));
-        cs = 2.0 * beta_s * std::sqrt(m_eff * c.ks(k));
-        v_rel = contact_relative_velocity(g.normal, g.arm_a, g.arm_b, va, vb, wa, wb);
-      }
-      // Only unbonded contacts can be released; bonds need neither distance.
-      ReleasedContact released{0.0, 0.0, 0.0};
-      double release = 0.0;
-      if (c.state[k] != BondState::bonded) {
-        released = released_contact(cp, s.radius[ia], s.radius[ib]);
-        release = std::max(c.equilibrium_distance[k], released.equilibrium_distance);
-      }
-      Vec3 no_bond_moment = Vec3::Zero();  // a list without the bond-moment fields
-      // K_n, K_s, tan(phi) as the list derives them; what the law writes to them on a release or a
-      // failure follows again from the new D_eq and state (ContactList), so it is not kept.
-      double kn = c.kn(k), ks = c.ks(k), tan_phi = c.tan_phi(k);
-      const ContactForce f = apply_contact_law(
-          ContactStateRef{c.state[k], c.shear_displacement[k], c.equilibrium_distance[k], c.cohesion_force[k],
-                          tan_phi, kn, ks, c.tensile_force_limit[k],
-                          c.bond_moment_springs ? c.bond_moment[k] : no_bond_moment},
-          g, tan_phi_r, released, release, cn, cs, v_rel, rim);
-      c.force_on_b[k] = f.force_on_b;
-      c.moment_direction[k] = g.normal.cross(f.shear_force_on_a);
-      c.distance[k] = g.distance;
-      c.failure[k] = f.failure;
-      failed = failed || f.failure != FailureMode::none;
-      // (D_eq - d) / D_eq > limit, without a division in the loop
-      overlapped = overlapped || f.normal_force > overlap_limit * c.kn(k) * c.equilibrium_distance[k];
     }
+    contact_split_.record(thread, omp_get_wtime() - started);
   }
+  contact_split_.end_pass(team);
   overlap_exceeded_ = overlapped;
   any_failure_ = failed;
 }
@@ -224,35 +234,43 @@ void Simulation::gather_forces() {
   Particles& s = particles_;
   const ContactList& c = contacts_;
   const std::int64_t n = static_cast<std::int64_t>(s.size());
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    for (std::int32_t e = adjacency_start_[i]; e < adjacency_start_[i + 1]; ++e) {
-      const std::int32_t entry = adjacency_[e];
-      const std::int32_t k = entry >> 1;
-      if (entry & 1) {  // sphere is b
-        f += c.force_on_b[k];
-        t += c.arm_b(k) * c.moment_direction[k];  // Eq. 3: M_B = r_BC x F_s(B)
-      } else {
-        f -= c.force_on_b[k];
-        t += c.arm_a(k) * c.moment_direction[k];  // Eq. 3: M_A = r_AC x F_s(A)
+  // One contiguous run of spheres a thread, sized by its speed (work_split.hpp); the bond moments'
+  // pass below takes the same runs.
+#pragma omp parallel
+  {
+    const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
+    const double started = omp_get_wtime();
+    const auto [i0, i1] = sphere_split_.range(thread, threads, n);
+    for (std::int64_t i = i0; i < i1; ++i) {
+      Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+      for (std::int32_t e = adjacency_start_[i]; e < adjacency_start_[i + 1]; ++e) {
+        const std::int32_t entry = adjacency_[e];
+        const std::int32_t k = entry >> 1;
+        if (entry & 1) {  // sphere is b
+          f += c.force_on_b[k];
+          t += c.arm_b(k) * c.moment_direction[k];  // Eq. 3: M_B = r_BC x F_s(B)
+        } else {
+          f -= c.force_on_b[k];
+          t += c.arm_a(k) * c.moment_direction[k];  // Eq. 3: M_A = r_AC x F_s(A)
+        }
+      }
+      s.force[i] = f;
+      s.torque[i] = t;
+    }
+    // The bond moments act on B and, reversed, on A (zero once a bond has failed).
+    if (bond_moments_) {
+      for (std::int64_t i = i0; i < i1; ++i) {
+        Vec3 t = Vec3::Zero();
+        for (std::int32_t e = adjacency_start_[i]; e < adjacency_start_[i + 1]; ++e) {
+          const std::int32_t entry = adjacency_[e];
+          const std::int32_t k = entry >> 1;
+          if (c.state[k] != BondState::bonded) continue;
+          t += (entry & 1) ? c.bond_moment[k] : Vec3(-c.bond_moment[k]);
+        }
+        s.torque[i] += t;
       }
     }
-    s.force[i] = f;
-    s.torque[i] = t;
-  }
-  if (!bond_moments_) return;
-  // The bond moments act on B and, reversed, on A (zero once a bond has failed).
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    Vec3 t = Vec3::Zero();
-    for (std::int32_t e = adjacency_start_[i]; e < adjacency_start_[i + 1]; ++e) {
-      const std::int32_t entry = adjacency_[e];
-      const std::int32_t k = entry >> 1;
-      if (c.state[k] != BondState::bonded) continue;
-      t += (entry & 1) ? c.bond_moment[k] : Vec3(-c.bond_moment[k]);
-    }
-    s.torque[i] += t;
+    sphere_split_.record(thread, omp_get_wtime() - started);
   }
 }
 
@@ -263,23 +281,32 @@ void Simulation::integrate() {
   const std::int64_t n = static_cast<std::int64_t>(s.size());
   double max_disp2 = max_displacement2_, max_step2 = 0.0;
   bool bad = false;
-#pragma omp parallel for schedule(static) reduction(max : max_disp2, max_step2) reduction(|| : bad)
-  for (std::int64_t i = 0; i < n; ++i) {
-    if (!s.prescribed[i]) {
-      Vec3 f = s.force[i], t = s.torque[i];
-      if (alpha > 0.0) {
-        f = local_damping(f, s.velocity[i], alpha);
-        t = local_damping(t, s.angular_velocity[i], alpha);
+  int team = 1;
+#pragma omp parallel reduction(max : max_disp2, max_step2) reduction(|| : bad)
+  {
+    const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
+    if (thread == 0) team = threads;
+    const double started = omp_get_wtime();
+    const auto [i0, i1] = sphere_split_.range(thread, threads, n);
+    for (std::int64_t i = i0; i < i1; ++i) {
+      if (!s.prescribed[i]) {
+        Vec3 f = s.force[i], t = s.torque[i];
+        if (alpha > 0.0) {
+          f = local_damping(f, s.velocity[i], alpha);
+          t = local_damping(t, s.angular_velocity[i], alpha);
+        }
+        s.velocity[i] += f * (dt / s.mass[i]);
+        s.angular_velocity[i] += t * (dt / s.inertia[i]);
       }
-      s.velocity[i] += f * (dt / s.mass[i]);
-      s.angular_velocity[i] += t * (dt / s.inertia[i]);
+      const Vec3 dx = s.velocity[i] * dt;
+      s.position[i] += dx;
+      max_step2 = std::max(max_step2, dx.squaredNorm());
+      max_disp2 = std::max(max_disp2, (s.position[i] - position_at_rebuild_[i]).squaredNorm());
+      bad = bad || !std::isfinite(s.position[i].x() + s.position[i].y() + s.position[i].z());
     }
-    const Vec3 dx = s.velocity[i] * dt;
-    s.position[i] += dx;
-    max_step2 = std::max(max_step2, dx.squaredNorm());
-    max_disp2 = std::max(max_disp2, (s.position[i] - position_at_rebuild_[i]).squaredNorm());
-    bad = bad || !std::isfinite(s.position[i].x() + s.position[i].y() + s.position[i].z());
+    sphere_split_.record(thread, omp_get_wtime() - started);
   }
+  sphere_split_.end_pass(team);
   max_displacement2_ = max_disp2;
   max_step_displacement2_ = max_step2;
   non_finite_ = bad;

@@ -1,7 +1,7 @@
 // The explicit DEM engine: one step is
 //   contact forces (Eqs. 1-5, in parallel over the flat contact list)
 //   -> gather onto spheres with Eq. 3 moments (and the bond moments of effect bond_moments) (in parallel over spheres, fixed order: results do not
-//      depend on the number of threads)
+//      depend on the number of threads, nor on how work_split.hpp shares the loops among them)
 //   -> walls -> external force hooks (membrane, servo, ...) -> leapfrog integration with optional
 //      local damping -> failure log -> Verlet-list refresh when some sphere moved half a skin.
 // Laboratory protocols (dem/laboratory_test.hpp) drive it through walls, hooks and step().
@@ -12,6 +12,7 @@
 #include "dem/particles.hpp"
 #include "dem/state_io.hpp"
 #include "dem/wall.hpp"
+#include "dem/work_split.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -119,6 +120,9 @@ public:
   const StepTimers& timers() const { return timers_; }
   void reset_timers() { timers_ = StepTimers{}; }
   std::int64_t n_neighbour_rebuilds() const { return n_rebuilds_; }
+  // How the step's parallel loops are split among the threads now (work_split.hpp).
+  const WorkSplit& contact_split() const { return contact_split_; }
+  const WorkSplit& sphere_split() const { return sphere_split_; }
 
 private:
   template <class IO, class S>
@@ -158,6 +162,9 @@ private:
   bool intact_bond_kernel_ = true;
   bool bond_moments_ = false;  // some bond has a bending or twisting spring (effect bond_moments)
   std::vector<std::uint8_t> needs_full_law_;  // per contact, from the kernel
+  // How the threads share the contact loop, and the gather and integration (one split for both,
+  // so a sphere's force is summed and integrated on the same core), each sized by their speeds.
+  WorkSplit contact_split_, sphere_split_;
 
   std::vector<FailureEvent> failures_;
   std::int64_t failure_counts_[4] = {0, 0, 0, 0};
