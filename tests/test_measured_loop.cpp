@@ -68,8 +68,55 @@ TEST(CurveResidual, AnOffsetReadsAsItsSizeOverTheUncertaintyInEverySegment) {
   }
   EXPECT_NEAR(chi_square({r}).value, 25.0, 1e-8);
   const std::vector<double> f = residual_features({r});
-  ASSERT_EQ(f.size(), 4u);
-  for (double v : f) EXPECT_NEAR(v, 2.5, 1e-9);
+  ASSERT_EQ(f.size(), 7u);  // the four segments, then three lateral ones (no lateral strain: 0)
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_NEAR(f[k], 2.5, 1e-9);
+  for (std::size_t k = 4; k < 7; ++k) EXPECT_EQ(f[k], 0.0);
+}
+
+// The lateral strain, where both curves have it: three more segments (toe, linear, pre-peak by the
+// measured deviator), each an offset over its uncertainty, the axial strain's error moved by the
+// lateral curve's slope (nu), and the model's lateral scatter added; nothing without a measured
+// lateral strain.
+TEST(CurveResidual, LateralStrainAddsThreeSegmentsReadLikeTheStress) {
+  const double nu = 0.25, u_l = 1e-5, u_e = 4e-5;
+  Curve computed = linear_curve(50e9, 200e6, 0.0, 99);
+  for (double e : computed.strain) computed.lateral.push_back(nu * e);
+  Curve measured = computed;
+  for (double& l : measured.lateral) l += 2e-5;
+  const CurveResidual r = curve_residual(measured, computed, 0.0, {2e6, 0.0, {}, 0.0, u_l, {}});
+  EXPECT_EQ(r.lateral[0].points, 30);
+  EXPECT_EQ(r.lateral[1].points, 40);
+  EXPECT_EQ(r.lateral[2].points, 29);
+  for (const SegmentResidual& l : r.lateral) {
+    EXPECT_NEAR(l.mean, 2e-5, 1e-12);
+    EXPECT_NEAR(l.chi2, 4.0, 1e-6);  // (2 / 1)^2
+  }
+  EXPECT_NEAR(r.lateral_rms, 2e-5, 1e-12);
+  const ChiSquare c = chi_square({r});
+  EXPECT_EQ(c.segments, 7);
+  EXPECT_NEAR(c.value, 12.0, 1e-5);  // the stress segments agree exactly
+  const std::vector<double> f = residual_features({r});
+  ASSERT_EQ(f.size(), 7u);
+  for (std::size_t k = 4; k < 7; ++k) EXPECT_NEAR(f[k], 2.0, 1e-6);
+  // The axial strain's error through the slope d(lateral)/d(axial) = nu, and the model's scatter.
+  const std::vector<double> model(measured.strain.size(), 9e-10);  // (3e-5)^2
+  const CurveResidual s = curve_residual(measured, computed, 0.0, {2e6, u_e, {}, 0.0, u_l, model});
+  EXPECT_NEAR(s.lateral[1].sd, std::sqrt(u_l * u_l + nu * nu * u_e * u_e + 9e-10), 1e-6 * s.lateral[1].sd);
+  // No measured lateral strain, or none computed: the stress segments alone, as before.
+  Curve axial_only = measured;
+  axial_only.lateral.clear();
+  EXPECT_EQ(chi_square({curve_residual(axial_only, computed, 0.0, {2e6, 0.0, {}, 0.0, u_l, {}})}).segments, 4);
+  Curve computed_axial = computed;
+  computed_axial.lateral.clear();
+  EXPECT_EQ(chi_square({curve_residual(measured, computed_axial, 0.0, {2e6, 0.0, {}, 0.0, u_l, {}})}).segments, 4);
+  // Refused: a lateral column of another length, no lateral uncertainty, a model variance too short.
+  Curve short_lateral = measured;
+  short_lateral.lateral.pop_back();
+  EXPECT_THROW(curve_residual(short_lateral, computed, 0.0, {2e6, 0.0, {}, 0.0, u_l, {}}), std::invalid_argument);
+  EXPECT_THROW(curve_residual(measured, computed, 0.0, {2e6, 0.0, {}, 0.0, 0.0, {}}), std::invalid_argument);
+  EXPECT_THROW(curve_residual(measured, computed, 0.0, {2e6, 0.0, {}, 0.0, u_l, {1e-10}}), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(sample_lateral(computed, {computed.strain[10]})[0], nu * computed.strain[10]);
+  EXPECT_TRUE(std::isnan(sample_lateral(computed_axial, {computed.strain[10]})[0]));
 }
 
 TEST(CurveResidual, StrainErrorEntersThroughTheSlopeAndModelScatterAddsToTheVariance) {
@@ -142,6 +189,35 @@ TEST(ModelScatter, PoolsTheRelativeVarianceOverTestsAndCountsBothSpecimens) {
   EXPECT_TRUE(std::isnan(sample_moments({1.0, NAN}).variance));
   EXPECT_THROW(pooled_model_scatter(measured, p, {realizations[0]}), std::invalid_argument);
   EXPECT_THROW(pooled_model_scatter(measured, {0.0}, realizations), std::invalid_argument);
+  EXPECT_TRUE(m.lateral_point_variance.empty());  // no lateral strain anywhere
+}
+
+// The lateral strain's scatter pools the same way, relative to the realizations' mean lateral
+// strain, for the tests whose measured curve has one.
+TEST(ModelScatter, PoolsTheLateralStrainRelativeToItsMean) {
+  const std::vector<double> p{0.0, 10e6};
+  std::vector<Curve> measured{linear_curve(50e9, 200e6, p[0], 99), linear_curve(50e9, 200e6, p[1], 99)};
+  for (double e : measured[0].strain) measured[0].lateral.push_back(0.2 * e);  // test 1: no lateral gauge
+  const std::vector<double> eps{0.01, -0.01, 0.03, -0.03};
+  const double var_eps = (2 * 1e-4 + 2 * 9e-4) / 3.0;
+  std::vector<std::vector<Curve>> realizations;
+  for (double e : eps) {
+    std::vector<Curve> r;
+    for (std::size_t k = 0; k < 2; ++k) {
+      Curve c = measured[k];
+      c.lateral.clear();
+      for (double x : c.strain) c.lateral.push_back(0.2 * (1.0 + e) * x);
+      r.push_back(c);
+    }
+    realizations.push_back(r);
+  }
+  const ModelScatter m = pooled_model_scatter(measured, p, realizations);
+  for (double r : m.lateral_relative_variance) EXPECT_NEAR(r, var_eps, 1e-9 * var_eps);
+  ASSERT_EQ(m.lateral_point_variance.size(), 2u);
+  ASSERT_EQ(m.lateral_point_variance[0].size(), measured[0].strain.size());
+  EXPECT_TRUE(m.lateral_point_variance[1].empty());
+  const double l = 0.2 * measured[0].strain[60];
+  EXPECT_NEAR(m.lateral_point_variance[0][60], 2.0 * var_eps * l * l, 1e-9 * var_eps * l * l);
 }
 
 // A curve's modulus over a window of its peak deviator is its slope, with no error on a straight
@@ -374,6 +450,8 @@ TEST(DatasetFormat, RefusesMalformedDatasetsWithOneLineNamingTheProblem) {
       {"strain_measure: laser\ntests:\n  - {confining_MPa: 0, file: a.csv}\n", "valid platen | ram | gauge | unknown"},
       {"uncertainty: {stress_MPa: -1}\ntests:\n  - {confining_MPa: 0, file: a.csv}\n", "uncertainty.stress_MPa"},
       {"uncertainty: {stress_MPa: 1, strian: 1}\ntests:\n  - {confining_MPa: 0, file: a.csv}\n", "unknown key 'strian'"},
+      {"uncertainty: {stress_MPa: 1, strain: 1e-4, lateral_strain: -1}\ntests:\n  - {confining_MPa: 0, file: a.csv}\n",
+       "uncertainty.lateral_strain"},
       {"laboratory: {E: 50}\ntests:\n  - {confining_MPa: 0, file: a.csv}\n", "unknown key 'E'"},
   };
   for (const auto& [yaml, message] : cases) {
@@ -401,7 +479,7 @@ TEST(DatasetFormat, WrittenDatasetReadsBackToItsPrecision) {
   w.rock = "model rock";
   w.stress_measure = "sigma_1";
   w.strain_measure = StrainMeasure::platen;
-  w.uncertainty = {2.5e6, 1.2e-4};
+  w.uncertainty = {2.5e6, 1.2e-4, 3.5e-5};
   w.specimen_diameter = 8e-3;
   w.specimen_height = 16e-3;
   w.laboratory.E = 71.25e9;
@@ -419,6 +497,7 @@ TEST(DatasetFormat, WrittenDatasetReadsBackToItsPrecision) {
   const Dataset r = read_dataset(d.string());
   EXPECT_EQ(r.name, "roundtrip");
   EXPECT_DOUBLE_EQ(r.uncertainty.stress, 2.5e6);
+  EXPECT_NEAR(r.uncertainty.lateral_strain, 3.5e-5, 1e-15);
   EXPECT_NEAR(r.laboratory.E, 71.25e9, 1.0);
   ASSERT_EQ(r.tests.size(), 2u);
   EXPECT_EQ(r.tests[1].type, dem::TestKind::triaxial);

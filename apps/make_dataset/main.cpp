@@ -3,7 +3,7 @@
 //   make-dataset --out DIR --key FILE [--effect NAME=VALUE]... [--set key=value]...
 //                [--pressures-MPa 0,10,20] [--noise-fraction 0.01] [--noise-seed S] [--points N]
 //                [--strain-measure platen|gauge] [--load-cell-offset-MPa X] [--confining-label-factor F]
-//                [--quick] [--jobs J]
+//                [--lateral-strain] [--quick] [--jobs J]
 // Runs the envelope's tests (uniaxial at p = 0, triaxial above) with the input's parameters and the
 // effects asked for, resamples each loading curve as a digitizer would (--points evenly along the
 // curve's length, both axes scaled by their full scale), adds Gaussian noise of --noise-fraction of
@@ -14,6 +14,8 @@
 // e.g. machine_compliance=0.3 is k_specimen / k_machine 0.3); --set effects.* sets any effect key.
 // Distortions outside the catalogue: --load-cell-offset-MPa adds X to every stress (a load cell
 // zeroed wrongly); --confining-label-factor F writes F x the true confinement as the test's label.
+// --lateral-strain adds each curve's lateral strain (the boundary spheres', expansion positive) with
+// noise of the same fraction of its own full scale, stated as uncertainty.lateral_strain.
 // laboratory: E and nu from the unconfined test's internal gauges (ISRM average, 40-60% of peak),
 // when the pressures include 0.
 #include "calibration/dataset.hpp"
@@ -63,6 +65,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(-1000.0, 1000.0));
   app.add_option("--confining-label-factor", label_factor, "the label is this x the true confinement (a distortion)")
       ->check(CLI::Range(0.1, 10.0));
+  bool lateral = false;
+  app.add_flag("--lateral-strain", lateral, "write each curve's lateral strain too (a lateral gauge)");
   app.add_flag("--quick", quick, "the 300-sphere specimen of the tests");
   app.add_option("--jobs", jobs, "tests at once (default: the number of cores)")->check(CLI::Range(1, 1024));
   bool list = false;
@@ -123,6 +127,7 @@ int main(int argc, char** argv) {
     o.gauge = strain_measure == "gauge";
     o.load_cell_offset = load_cell_offset_MPa * 1e6;
     o.confining_label_factor = label_factor;
+    o.lateral = lateral;
     const calibration::Dataset d = calibration::synthetic_dataset(dir.filename().string(), p, packing, o, jobs);
     key_json["noise"] = {{"fraction_of_full_scale", noise_fraction}, {"seed", noise_seed}, {"points", points}};
     key_json["distortions"] = {{"load_cell_offset_MPa", load_cell_offset_MPa}, {"confining_label_factor", label_factor}};

@@ -19,15 +19,16 @@ namespace {
 // sigma_1 of the computed curve at strain e (linear between its rows; NaN outside them) and the
 // slope there (of the chord over a strain window of the strain uncertainty either side, at least
 // the row spacing: the slope the strain's error actually sees).
-std::pair<double, double> at_strain(const Curve& c, double e, double window) {
+// `y` is a column of c at its rows: sigma_1 or the lateral strain.
+std::pair<double, double> at_strain(const Curve& c, const std::vector<double>& y, double e, double window) {
   const auto& x = c.strain;
   if (x.empty() || e < x.front() || e > x.back()) return {NAN, NAN};
   auto value = [&](double at) {
     at = std::clamp(at, x.front(), x.back());
     const std::size_t j = static_cast<std::size_t>(std::lower_bound(x.begin(), x.end(), at) - x.begin());
-    if (j == 0) return c.sigma_1[0];
+    if (j == 0) return y[0];
     const double t = x[j] > x[j - 1] ? (at - x[j - 1]) / (x[j] - x[j - 1]) : 1.0;
-    return (1.0 - t) * c.sigma_1[j - 1] + t * c.sigma_1[j];
+    return (1.0 - t) * y[j - 1] + t * y[j];
   };
   const double lo = std::max(x.front(), e - window), hi = std::min(x.back(), e + window);
   const double slope = hi > lo ? (value(hi) - value(lo)) / (hi - lo) : 0.0;
@@ -37,7 +38,14 @@ std::pair<double, double> at_strain(const Curve& c, double e, double window) {
 
 std::vector<double> sample_curve(const Curve& computed, const std::vector<double>& strains) {
   std::vector<double> v;
-  for (double e : strains) v.push_back(at_strain(computed, e, 0.0).first);
+  for (double e : strains) v.push_back(at_strain(computed, computed.sigma_1, e, 0.0).first);
+  return v;
+}
+
+std::vector<double> sample_lateral(const Curve& computed, const std::vector<double>& strains) {
+  if (computed.lateral.size() != computed.strain.size()) return std::vector<double>(strains.size(), NAN);
+  std::vector<double> v;
+  for (double e : strains) v.push_back(at_strain(computed, computed.lateral, e, 0.0).first);
   return v;
 }
 
@@ -53,6 +61,14 @@ CurveResidual curve_residual(const Curve& measured, const Curve& computed, doubl
   for (std::size_t i = 1; i < computed.strain.size(); ++i)
     if (!(computed.strain[i] >= computed.strain[i - 1]))
       throw std::invalid_argument("curve_residual: the computed curve's strain is not monotonic");
+  const bool lateral = !measured.lateral.empty() && !computed.lateral.empty();
+  if ((!measured.lateral.empty() && measured.lateral.size() != measured.strain.size()) ||
+      (!computed.lateral.empty() && computed.lateral.size() != computed.strain.size()))
+    throw std::invalid_argument("curve_residual: a lateral strain column of another length than the axial strain");
+  if (lateral && !(errors.lateral_strain > 0.0))
+    throw std::invalid_argument("curve_residual: the lateral strain uncertainty must be > 0");
+  if (lateral && !errors.lateral_model_variance.empty() && errors.lateral_model_variance.size() != measured.strain.size())
+    throw std::invalid_argument("curve_residual: the lateral model variance needs one value per measured point");
   CurveResidual r;
   r.confining_pressure = p;
   const auto peak = std::max_element(measured.sigma_1.begin(), measured.sigma_1.end());
@@ -64,9 +80,28 @@ CurveResidual curve_residual(const Curve& measured, const Curve& computed, doubl
   double all2 = 0.0;
   int all = 0;
   const double window = std::max(u_strain, (computed.strain.back() - computed.strain.front()) / computed.strain.size());
+  std::array<double, 3> lat_sum{}, lat_sum2{}, lat_var_sum{}, lat_chi_sum{};
+  double lat_all2 = 0.0;
+  int lat_all = 0;
   for (std::size_t i = 0; i < i_peak; ++i) {
-    const auto [s, slope] = at_strain(computed, measured.strain[i], window);
+    const auto [s, slope] = at_strain(computed, computed.sigma_1, measured.strain[i], window);
     if (!std::isfinite(s)) continue;
+    if (lateral && std::isfinite(measured.lateral[i])) {
+      const auto [l, l_slope] = at_strain(computed, computed.lateral, measured.strain[i], window);
+      const double mv = errors.lateral_model_variance.empty() || !std::isfinite(errors.lateral_model_variance[i])
+                            ? 0.0
+                            : errors.lateral_model_variance[i];
+      const double var = errors.lateral_strain * errors.lateral_strain + l_slope * l_slope * u_strain * u_strain + mv;
+      const double d = measured.lateral[i] - l;
+      const auto k = static_cast<std::size_t>(segment_of(measured.sigma_1[i] - p, r.measured_peak - p));
+      ++r.lateral[k].points;
+      lat_sum[k] += d;
+      lat_sum2[k] += d * d;
+      lat_var_sum[k] += var;
+      lat_chi_sum[k] += d * d / var;
+      lat_all2 += d * d;
+      ++lat_all;
+    }
     const double model_var = errors.model_variance.empty() || !std::isfinite(errors.model_variance[i]) ? 0.0
                                                                                                       : errors.model_variance[i];
     const double var = u_stress * u_stress + slope * slope * u_strain * u_strain + model_var;
@@ -89,6 +124,14 @@ CurveResidual curve_residual(const Curve& measured, const Curve& computed, doubl
     r.segment[k].sd = std::sqrt(var_sum[k] / r.segment[k].points);
     r.segment[k].chi2 = chi_sum[k] / r.segment[k].points;
   }
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (r.lateral[k].points == 0) continue;
+    r.lateral[k].mean = lat_sum[k] / r.lateral[k].points;
+    r.lateral[k].rms = std::sqrt(lat_sum2[k] / r.lateral[k].points);
+    r.lateral[k].sd = std::sqrt(lat_var_sum[k] / r.lateral[k].points);
+    r.lateral[k].chi2 = lat_chi_sum[k] / r.lateral[k].points;
+  }
+  r.lateral_rms = lat_all > 0 ? std::sqrt(lat_all2 / lat_all) : 0.0;
   SegmentResidual& pk = r.segment[static_cast<std::size_t>(CurveSegment::peak)];
   pk.points = 1;
   pk.mean = r.measured_peak - r.computed_peak;
@@ -103,12 +146,18 @@ CurveResidual curve_residual(const Curve& measured, const Curve& computed, doubl
 
 ChiSquare chi_square(const std::vector<CurveResidual>& r) {
   ChiSquare c;
-  for (const CurveResidual& t : r)
+  for (const CurveResidual& t : r) {
     for (const SegmentResidual& s : t.segment) {
       if (s.points == 0) continue;
       c.value += s.chi2;
       ++c.segments;
     }
+    for (const SegmentResidual& s : t.lateral) {
+      if (s.points == 0) continue;
+      c.value += s.chi2;
+      ++c.segments;
+    }
+  }
   return c;
 }
 
@@ -120,8 +169,10 @@ double chi_square_95(int n) {
 
 std::vector<double> residual_features(const std::vector<CurveResidual>& r) {
   std::vector<double> f;
-  for (const CurveResidual& t : r)
+  for (const CurveResidual& t : r) {
     for (const SegmentResidual& s : t.segment) f.push_back(s.points > 0 ? s.mean / s.sd : 0.0);
+    for (const SegmentResidual& s : t.lateral) f.push_back(s.points > 0 ? s.mean / s.sd : 0.0);
+  }
   return f;
 }
 

@@ -130,9 +130,10 @@ Dataset read_dataset(const std::string& path_in) {
     };
     if (const YAML::Node u = y["uncertainty"]) {
       if (!u.IsMap()) throw InputError("dataset: " + where + " uncertainty must be a map {stress_MPa, strain}");
-      known_keys(u, {"stress_MPa", "strain"}, where + " uncertainty:");
+      known_keys(u, {"stress_MPa", "strain", "lateral_strain"}, where + " uncertainty:");
       d.uncertainty.stress = positive(u, "stress_MPa", 1e6, "uncertainty");
       d.uncertainty.strain = positive(u, "strain", 1.0, "uncertainty");
+      d.uncertainty.lateral_strain = positive(u, "lateral_strain", 1.0, "uncertainty");  // NaN: not stated
     }
     if (const YAML::Node sp = y["specimen"]) {
       if (!sp.IsMap()) throw InputError("dataset: " + where + " specimen must be a map {diameter_mm, height_mm}");
@@ -232,8 +233,11 @@ void write_dataset(const std::string& dir_in, const Dataset& d, const std::strin
   for (std::string line; std::getline(lines, line);) y << "# " << line << "\n";
   y << "name: " << d.name << "\nrock: " << d.rock << "\nsource: " << source << "\nstress_measure: sigma_1\n"
     << "strain_measure: " << (d.strain_measure == StrainMeasure::gauge ? "gauge" : "platen") << "\n";
-  if (std::isfinite(d.uncertainty.stress) && std::isfinite(d.uncertainty.strain))
-    y << "uncertainty: {stress_MPa: " << d.uncertainty.stress * 1e-6 << ", strain: " << d.uncertainty.strain << "}\n";
+  if (std::isfinite(d.uncertainty.stress) && std::isfinite(d.uncertainty.strain)) {
+    y << "uncertainty: {stress_MPa: " << d.uncertainty.stress * 1e-6 << ", strain: " << d.uncertainty.strain;
+    if (std::isfinite(d.uncertainty.lateral_strain)) y << ", lateral_strain: " << d.uncertainty.lateral_strain;
+    y << "}\n";
+  }
   if (std::isfinite(d.specimen_diameter) && std::isfinite(d.specimen_height))
     y << "specimen: {diameter_mm: " << d.specimen_diameter * 1e3 << ", height_mm: " << d.specimen_height * 1e3 << "}\n";
   y << laboratory_yaml(d.laboratory) << extra_yaml;

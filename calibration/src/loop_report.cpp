@@ -27,9 +27,20 @@ json residual_json(const CurveResidual& r) {
     seg[segment_name(s)] = {{"points", g.points}, {"mean_MPa", g.mean * 1e-6}, {"rms_MPa", g.rms * 1e-6},
                             {"sd_MPa", g.sd * 1e-6}, {"chi2", g.chi2}};
   }
-  return {{"confining_MPa", r.confining_pressure * 1e-6}, {"segments", seg}, {"post_peak_points_not_scored", r.post_peak_points},
-          {"measured_peak_MPa", r.measured_peak * 1e-6}, {"computed_peak_MPa", r.computed_peak * 1e-6},
-          {"rms_pre_peak_MPa", r.rms * 1e-6}, {"rms_pre_peak_relative", r.rms_relative}};
+  json j = {{"confining_MPa", r.confining_pressure * 1e-6}, {"segments", seg}, {"post_peak_points_not_scored", r.post_peak_points},
+            {"measured_peak_MPa", r.measured_peak * 1e-6}, {"computed_peak_MPa", r.computed_peak * 1e-6},
+            {"rms_pre_peak_MPa", r.rms * 1e-6}, {"rms_pre_peak_relative", r.rms_relative}};
+  if (r.lateral[0].points + r.lateral[1].points + r.lateral[2].points > 0) {
+    json lat = json::object();
+    for (std::size_t g = 0; g < 3; ++g) {
+      const SegmentResidual& l = r.lateral[g];
+      lat[segment_name(static_cast<CurveSegment>(g))] = {
+          {"points", l.points}, {"mean", l.mean}, {"rms", l.rms}, {"sd", l.sd}, {"chi2", l.chi2}};
+    }
+    j["lateral_strain_segments"] = lat;
+    j["lateral_strain_rms_pre_peak"] = r.lateral_rms;
+  }
+  return j;
 }
 
 json run_json(const LoopRun& r) {
@@ -91,6 +102,7 @@ json to_json(const LoopOutcome& o) {
           {"value", or_null(o.value)},
           {"sigma", or_null(o.sigma)},
           {"uncertainty", {{"stress_MPa", o.uncertainty_stress * 1e-6}, {"strain", o.uncertainty_strain},
+                           {"lateral_strain", o.uncertainty_lateral_strain > 0.0 ? json(o.uncertainty_lateral_strain) : json()},
                            {"stated", o.uncertainty_stated}}},
           {"strain_measure", o.strain_measure},
           {"fit", {{"E_target_GPa", o.E_target * 1e-9}, {"E_target_source", o.E_target_source},
@@ -169,6 +181,21 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
       md << " | " << (g.points > 0 ? f4(g.mean * 1e-6) + (s == CurveSegment::peak ? "" : " / " + f4(g.rms * 1e-6)) : "-");
     }
     md << " | " << f4(chi) << " |\n";
+  }
+  bool lateral = false;
+  for (const CurveResidual& r : o.base.residual) lateral = lateral || r.lateral_rms > 0.0 || r.lateral[1].points > 0;
+  if (lateral) {
+    md << "\nLateral strain (measured - computed, expansion positive; uncertainty " << f4(o.uncertainty_lateral_strain)
+       << " a reading), mean / rms by segment:\n\n| p (MPa) | toe | linear | pre-peak | chi2 |\n|---|---|---|---|---|\n";
+    for (const CurveResidual& r : o.base.residual) {
+      double chi = 0.0;
+      md << "| " << f4(r.confining_pressure * 1e-6);
+      for (const SegmentResidual& l : r.lateral) {
+        chi += l.points > 0 ? l.chi2 : 0.0;
+        md << " | " << (l.points > 0 ? f4(l.mean) + " / " + f4(l.rms) : "-");
+      }
+      md << " | " << f4(chi) << " |\n";
+    }
   }
   if (std::isfinite(o.base.lab_modulus_z))
     md << "\nLaboratory E against the unconfined test's gauge E: " << f4(o.base.lab_modulus_z) << " sd (one term of chi2).\n";

@@ -109,14 +109,19 @@ std::string digest(const std::string& text) {
 // (a gauge can turn back after the peak, when the damage localizes outside it).
 Curve model_curve(const EnvelopePoint& e, bool gauge) {
   Curve c;
+  const bool lateral = e.lateral_strain.size() == e.curve.size();
   for (std::size_t i = 0; i < e.curve.size(); ++i) {
     const double x = gauge ? e.gauge_axial_strain[i] : e.curve[i].first;
     if (!c.strain.empty() && !(x > c.strain.back())) continue;
     c.strain.push_back(x);
     c.sigma_1.push_back(e.curve[i].second);
+    if (lateral) c.lateral.push_back(e.lateral_strain[i]);
   }
   return c;
 }
+
+// A measured test as a curve, with its lateral strain when the dataset gives one.
+Curve measured_curve(const MeasuredTest& t) { return {t.axial_strain, t.sigma_1, t.lateral_strain}; }
 
 double mean_log_peak_ratio(const std::vector<CurveResidual>& r) {
   double s = 0.0;
@@ -154,6 +159,13 @@ public:
     o_.uncertainty_stated = std::isfinite(d.uncertainty.stress) && std::isfinite(d.uncertainty.strain);
     o_.uncertainty_stress = std::isfinite(d.uncertainty.stress) ? d.uncertainty.stress : 0.01 * full_stress;
     o_.uncertainty_strain = std::isfinite(d.uncertainty.strain) ? d.uncertainty.strain : 0.01 * full_strain;
+    double full_lateral = 0.0;
+    for (std::size_t i : scored_)
+      for (double v : d.tests[i].lateral_strain) full_lateral = std::max(full_lateral, std::abs(v));
+    if (full_lateral > 0.0)
+      o_.uncertainty_lateral_strain = std::isfinite(d.uncertainty.lateral_strain) ? d.uncertainty.lateral_strain
+                                      : std::isfinite(d.uncertainty.strain)        ? d.uncertainty.strain
+                                                                                   : 0.01 * full_lateral;
     o_.dataset = d.name;
     o_.strain_measure = gauge_ ? "gauge" : "platen";
     for (std::size_t k : held_) o_.held_out.push_back(scored_[k]);
@@ -224,13 +236,13 @@ private:
     r.residual.clear();
     for (std::size_t k = 0; k < scored_.size(); ++k) {
       const MeasuredTest& t = d_.tests[scored_[k]];
-      PointErrors errors{o_.uncertainty_stress, o_.uncertainty_strain, {}, 0.0};
+      PointErrors errors{o_.uncertainty_stress, o_.uncertainty_strain, {}, 0.0, o_.uncertainty_lateral_strain, {}};
       if (!noise.curves.point_variance.empty()) {
         errors.model_variance = noise.curves.point_variance[k];
         errors.peak_model_variance = noise.curves.peak_variance[k];
       }
-      r.residual.push_back(
-          curve_residual({t.axial_strain, t.sigma_1}, model_curve(r.points[k], gauge_), t.confining_pressure, errors));
+      if (!noise.curves.lateral_point_variance.empty()) errors.lateral_model_variance = noise.curves.lateral_point_variance[k];
+      r.residual.push_back(curve_residual(measured_curve(t), model_curve(r.points[k], gauge_), t.confining_pressure, errors));
     }
     r.all = chi_square(r.residual);
     std::vector<CurveResidual> fit, held;
@@ -280,7 +292,7 @@ private:
   Noise scatter_of(const std::vector<LoopRun>& runs) const {
     Noise n;
     std::vector<Curve> measured;
-    for (std::size_t i : scored_) measured.push_back({d_.tests[i].axial_strain, d_.tests[i].sigma_1});
+    for (std::size_t i : scored_) measured.push_back(measured_curve(d_.tests[i]));
     std::vector<std::vector<Curve>> curves;
     for (const LoopRun& r : runs) {
       curves.emplace_back();
@@ -420,11 +432,14 @@ private:
   // The signature of a run against the base: per segment, what it changes over the segment's sd.
   std::vector<double> signature(const LoopRun& with) const {
     std::vector<double> s;
-    for (std::size_t k = 0; k < with.residual.size(); ++k)
-      for (std::size_t g = 0; g < 4; ++g) {
-        const SegmentResidual &b = o_.base.residual[k].segment[g], &e = with.residual[k].segment[g];
-        s.push_back(b.points > 0 && e.points > 0 ? (b.mean - e.mean) / b.sd : 0.0);
-      }
+    // In the order of residual_features: each test's segments, then its lateral segments.
+    const auto change = [](const SegmentResidual& b, const SegmentResidual& e) {
+      return b.points > 0 && e.points > 0 ? (b.mean - e.mean) / b.sd : 0.0;
+    };
+    for (std::size_t k = 0; k < with.residual.size(); ++k) {
+      for (std::size_t g = 0; g < 4; ++g) s.push_back(change(o_.base.residual[k].segment[g], with.residual[k].segment[g]));
+      for (std::size_t g = 0; g < 3; ++g) s.push_back(change(o_.base.residual[k].lateral[g], with.residual[k].lateral[g]));
+    }
     if (std::isfinite(o_.base.lab_modulus_z)) s.push_back(o_.base.lab_modulus_z - with.lab_modulus_z);
     return s;
   }

@@ -36,6 +36,9 @@ ModelScatter pooled_model_scatter(const std::vector<Curve>& measured, const std:
   std::vector<std::vector<int>> segment(tests);
   std::array<double, 4> var_sum{}, q2_sum{};
   std::vector<SampleMoments> peak(tests);
+  std::vector<std::vector<SampleMoments>> lat(tests);
+  std::array<double, 3> lat_var_sum{}, lat2_sum{};
+  bool any_lateral = false;
   for (std::size_t k = 0; k < tests; ++k) {
     const Curve& m = measured[k];
     const double p = pressures[k];
@@ -46,6 +49,12 @@ ModelScatter pooled_model_scatter(const std::vector<Curve>& measured, const std:
       peaks.push_back(*std::max_element(r[k].sigma_1.begin(), r[k].sigma_1.end()) - p);
     }
     peak[k] = sample_moments(peaks);
+    bool lateral = !m.lateral.empty();
+    for (const auto& r : realizations) lateral = lateral && r[k].lateral.size() == r[k].strain.size();
+    std::vector<std::vector<double>> sampled_lateral;
+    if (lateral)
+      for (const auto& r : realizations) sampled_lateral.push_back(sample_lateral(r[k], m.strain));
+    any_lateral = any_lateral || lateral;
     const std::size_t i_peak = static_cast<std::size_t>(std::max_element(m.sigma_1.begin(), m.sigma_1.end()) - m.sigma_1.begin());
     const double q_peak = m.sigma_1[i_peak] - p;
     for (std::size_t i = 0; i < m.strain.size(); ++i) {
@@ -57,6 +66,15 @@ ModelScatter pooled_model_scatter(const std::vector<Curve>& measured, const std:
       if (g >= 0 && std::isfinite(at[k][i].variance)) {
         var_sum[static_cast<std::size_t>(g)] += at[k][i].variance;
         q2_sum[static_cast<std::size_t>(g)] += at[k][i].mean * at[k][i].mean;
+      }
+      if (lateral) {
+        std::vector<double> l;
+        for (const auto& x : sampled_lateral) l.push_back(x[i]);
+        lat[k].push_back(sample_moments(l));
+        if (g >= 0 && std::isfinite(lat[k][i].variance)) {
+          lat_var_sum[static_cast<std::size_t>(g)] += lat[k][i].variance;
+          lat2_sum[static_cast<std::size_t>(g)] += lat[k][i].mean * lat[k][i].mean;
+        }
       }
     }
     constexpr auto pk = static_cast<std::size_t>(CurveSegment::peak);
@@ -77,6 +95,15 @@ ModelScatter pooled_model_scatter(const std::vector<Curve>& measured, const std:
     const double q = std::isfinite(peak[k].mean) ? peak[k].mean : 0.0;
     s.peak_variance.push_back(specimens * s.relative_variance[static_cast<std::size_t>(CurveSegment::peak)] * q * q);
   }
+  if (!any_lateral) return s;
+  for (std::size_t g = 0; g < 3; ++g) s.lateral_relative_variance[g] = lat2_sum[g] > 0.0 ? lat_var_sum[g] / lat2_sum[g] : 0.0;
+  s.lateral_point_variance.resize(tests);
+  for (std::size_t k = 0; k < tests; ++k)
+    for (std::size_t i = 0; i < lat[k].size(); ++i) {
+      const SampleMoments& a = lat[k][i];
+      const std::size_t g = segment[k][i] >= 0 ? static_cast<std::size_t>(segment[k][i]) : static_cast<std::size_t>(CurveSegment::pre_peak);
+      s.lateral_point_variance[k].push_back(std::isfinite(a.mean) ? specimens * s.lateral_relative_variance[g] * a.mean * a.mean : NAN);
+    }
   return s;
 }
 

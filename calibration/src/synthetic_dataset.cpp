@@ -16,19 +16,27 @@ double normal(dem::EffectRandom& rng) {
 }
 }  // namespace
 
-std::vector<std::pair<double, double>> digitize(const std::vector<double>& strain, const std::vector<double>& stress,
-                                                int n, double strain_scale, double stress_scale) {
+std::vector<std::pair<std::size_t, double>> digitized_rows(const std::vector<double>& strain, const std::vector<double>& stress,
+                                                           int n, double strain_scale, double stress_scale) {
   std::vector<double> s(strain.size(), 0.0);
   for (std::size_t i = 1; i < strain.size(); ++i)
     s[i] = s[i - 1] + std::hypot((strain[i] - strain[i - 1]) / strain_scale, (stress[i] - stress[i - 1]) / stress_scale);
-  std::vector<std::pair<double, double>> out;
+  std::vector<std::pair<std::size_t, double>> out;
   std::size_t j = 1;
   for (int k = 0; k < n; ++k) {
     const double target = s.back() * k / (n - 1);
     while (j + 1 < s.size() && s[j] < target) ++j;
     const double t = s[j] > s[j - 1] ? std::clamp((target - s[j - 1]) / (s[j] - s[j - 1]), 0.0, 1.0) : 1.0;
-    out.emplace_back((1 - t) * strain[j - 1] + t * strain[j], (1 - t) * stress[j - 1] + t * stress[j]);
+    out.emplace_back(j, t);
   }
+  return out;
+}
+
+std::vector<std::pair<double, double>> digitize(const std::vector<double>& strain, const std::vector<double>& stress,
+                                                int n, double strain_scale, double stress_scale) {
+  std::vector<std::pair<double, double>> out;
+  for (const auto& [j, t] : digitized_rows(strain, stress, n, strain_scale, stress_scale))
+    out.emplace_back((1 - t) * strain[j - 1] + t * strain[j], (1 - t) * stress[j - 1] + t * stress[j]);
   return out;
 }
 
@@ -36,11 +44,12 @@ Dataset synthetic_dataset(const std::string& name, const dem::Parameters& p, con
                           const SyntheticOptions& o, int jobs) {
   const std::vector<EnvelopePoint> computed = computed_envelope(p, packing, o.pressures, jobs);
   // Full scale of the figure the curves would be drawn in: the largest strain and stress of all.
-  double strain_scale = 0.0, stress_scale = 0.0;
+  double strain_scale = 0.0, stress_scale = 0.0, lateral_scale = 0.0;
   for (const EnvelopePoint& e : computed)
     for (std::size_t i = 0; i < e.curve.size(); ++i) {
       strain_scale = std::max(strain_scale, o.gauge ? e.gauge_axial_strain[i] : e.curve[i].first);
       stress_scale = std::max(stress_scale, e.curve[i].second);
+      if (o.lateral) lateral_scale = std::max(lateral_scale, std::abs(e.lateral_strain[i]));
     }
   Dataset d;
   d.name = name;
@@ -48,7 +57,9 @@ Dataset synthetic_dataset(const std::string& name, const dem::Parameters& p, con
   d.stress_measure = "sigma_1";
   d.strain_measure = o.gauge ? StrainMeasure::gauge : StrainMeasure::platen;
   // The stated uncertainty is the noise's sd (at least 0.1% of full scale: no dataset is exact).
-  d.uncertainty = {std::max(o.noise_fraction, 1e-3) * stress_scale, std::max(o.noise_fraction, 1e-3) * strain_scale};
+  d.uncertainty = {std::max(o.noise_fraction, 1e-3) * stress_scale, std::max(o.noise_fraction, 1e-3) * strain_scale, NAN};
+  // A lateral gauge's reading, noise of the same fraction of its own full scale.
+  if (o.lateral) d.uncertainty.lateral_strain = std::max(o.noise_fraction, 1e-3) * lateral_scale;
   d.specimen_diameter = p.specimen.diameter;
   d.specimen_height = p.specimen.height;
   dem::EffectRandom rng(o.noise_seed);
@@ -61,10 +72,16 @@ Dataset synthetic_dataset(const std::string& name, const dem::Parameters& p, con
       strain.push_back(o.gauge ? e.gauge_axial_strain[i] : e.curve[i].first);
       stress.push_back(e.curve[i].second);
     }
-    for (const auto& [x, y] : digitize(strain, stress, o.points, strain_scale, stress_scale)) {
+    for (const auto& [j, w] : digitized_rows(strain, stress, o.points, strain_scale, stress_scale)) {
+      const double x = (1 - w) * strain[j - 1] + w * strain[j], y = (1 - w) * stress[j - 1] + w * stress[j];
       t.axial_strain.push_back(x + o.noise_fraction * strain_scale * normal(rng));
       t.sigma_1.push_back(y + o.noise_fraction * stress_scale * normal(rng) + o.load_cell_offset);
     }
+    // Drawn after the curve's own noise, so a dataset without lateral strain is what it was.
+    if (o.lateral)
+      for (const auto& [j, w] : digitized_rows(strain, stress, o.points, strain_scale, stress_scale))
+        t.lateral_strain.push_back((1 - w) * e.lateral_strain[j - 1] + w * e.lateral_strain[j] +
+                                   o.noise_fraction * lateral_scale * normal(rng));
     t.peak_sigma_1 = *std::max_element(t.sigma_1.begin(), t.sigma_1.end());
     if (e.confining_pressure == 0.0) {
       // A gauge nu outside (-1, 0.5) is no elastic constant (the window is already dilatant, or

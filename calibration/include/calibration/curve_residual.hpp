@@ -18,6 +18,12 @@
 // A point's error: the stated stress uncertainty u_s and the strain uncertainty u_e moved onto the
 // stress axis by the computed curve's local slope, var = u_s^2 + (d sigma / d e)^2 u_e^2 (errors in
 // both coordinates; on the linear part the strain's error dominates).
+// Lateral strain, where the measured curve has it (expansion positive): measured minus computed
+// lateral strain at the same axial strain, in the segments toe, linear and pre_peak of the same
+// points (by the measured deviator), each one more observation. A point's variance: the stated
+// lateral-strain uncertainty, the axial strain's moved by the computed lateral curve's slope, and
+// the model's scatter of the lateral strain. Where Poisson's ratio and the dilatancy before the
+// peak are read (nu is out of reach for the base model, README "Calibration").
 // Correlated residuals: neighbouring points of a digitized curve are not independent observations
 // (a smooth curve's residual is smooth), so a segment counts as one observation: the mean over its
 // points of residual^2 / var is its chi-square term (about one per segment when the residual is the
@@ -59,11 +65,16 @@ struct CurveResidual {
   double measured_peak = 0.0, computed_peak = 0.0;  // Pa, sigma_1
   // Root-mean-square over every compared pre-peak point (Pa), and relative to the measured peak.
   double rms = 0.0, rms_relative = 0.0;
+  // Lateral strain (toe, linear, pre_peak by CurveSegment; points 0 where the dataset has none):
+  // mean, rms and sd in strain, and the rms over every compared pre-peak point.
+  std::array<SegmentResidual, 3> lateral;
+  double lateral_rms = 0.0;
 };
 
-// A curve as the loop compares it: axial strain (the dataset's measure) and sigma_1 (Pa).
+// A curve as the loop compares it: axial strain (the dataset's measure) and sigma_1 (Pa), and the
+// lateral strain at the same rows (expansion positive; empty: not measured or not computed).
 struct Curve {
-  std::vector<double> strain, sigma_1;
+  std::vector<double> strain, sigma_1, lateral;
 };
 
 // What a point's variance is made of: the stated uncertainties and, optionally, the model's own
@@ -75,6 +86,8 @@ struct PointErrors {
   double strain = 0.0;                  // one sd
   std::vector<double> model_variance;   // Pa^2, per measured point
   double peak_model_variance = 0.0;     // Pa^2
+  double lateral_strain = 0.0;          // one sd of a lateral reading (> 0 when a curve has one)
+  std::vector<double> lateral_model_variance;  // per measured point (empty: none)
 };
 
 // `computed` must have a monotonic strain (the loop drops a curve's rows where it turns back).
@@ -83,6 +96,8 @@ CurveResidual curve_residual(const Curve& measured, const Curve& computed, doubl
 
 // The computed curve's sigma_1 at each of `strains` (linear between rows; NaN outside them).
 std::vector<double> sample_curve(const Curve& computed, const std::vector<double>& strains);
+// The same for its lateral strain (all NaN when it has none).
+std::vector<double> sample_lateral(const Curve& computed, const std::vector<double>& strains);
 
 // chi2 of a set of residuals (the sum of the scored segments' terms) and how many entered it.
 struct ChiSquare {
@@ -95,8 +110,9 @@ ChiSquare chi_square(const std::vector<CurveResidual>& r);
 // whose chi2 lies above it is larger than the stated noise explains.
 double chi_square_95(int n);
 
-// The residual's signed structure as a vector: per test, each scored segment's mean over its sd (0
-// where the segment has no points). What a candidate effect's signature is compared with.
+// The residual's signed structure as a vector: per test, each scored segment's mean over its sd,
+// then each lateral segment's (0 where a segment has no points). What a candidate effect's
+// signature is compared with.
 std::vector<double> residual_features(const std::vector<CurveResidual>& r);
 
 // How much of the residual's structure a signature explains: the least-squares amplitude a of

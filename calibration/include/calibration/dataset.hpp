@@ -34,11 +34,13 @@ struct MeasuredTest {
 // gauges on the specimen (unknown: not stated; read as platen).
 enum class StrainMeasure { platen, gauge, unknown };
 
-// What the dataset states about its own error (uncertainty: {stress_MPa, strain}): one standard
-// deviation of a point's ordinate and abscissa. NaN where not stated.
+// What the dataset states about its own error (uncertainty: {stress_MPa, strain, lateral_strain}):
+// one standard deviation of a point's ordinate, abscissa and lateral strain. NaN where not stated
+// (a lateral strain then takes the axial strain's).
 struct Uncertainty {
   double stress = NAN;  // Pa
   double strain = NAN;
+  double lateral_strain = NAN;
 };
 
 // Single values the laboratory reports beside the curves (the dataset's `laboratory:` map); NaN where

@@ -133,6 +133,9 @@ struct CandidateFit {
 struct LoopOutcome {
   std::string dataset;
   double uncertainty_stress = 0.0, uncertainty_strain = 0.0;  // as used (stated or assumed)
+  // One sd of a lateral strain reading: the dataset's uncertainty.lateral_strain, else its axial
+  // strain's, else 1% of the lateral full scale; 0 when no test has a lateral strain.
+  double uncertainty_lateral_strain = 0.0;
   bool uncertainty_stated = true;
   std::string strain_measure;        // platen | gauge
   double E_target = 0.0;             // Pa, the laboratory E (else the lowest curve's, shown only)

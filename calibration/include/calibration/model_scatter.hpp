@@ -40,6 +40,11 @@ struct ModelScatter {
   std::vector<std::vector<double>> point_variance; // Pa^2, per test, per measured point (NaN: no sample)
   std::vector<double> peak_variance;               // Pa^2, per test
   int realizations = 0;
+  // The lateral strain's, pooled the same way relative to the realizations' mean lateral strain
+  // (toe, linear, pre_peak); point variances per test and measured point, empty for a test
+  // without a measured lateral strain (and all empty when the computed curves have none).
+  std::array<double, 3> lateral_relative_variance{};
+  std::vector<std::vector<double>> lateral_point_variance;
 };
 
 // `measured[k]` and `pressures[k]` per test; `realizations[r][k]` the computed curve of realization r

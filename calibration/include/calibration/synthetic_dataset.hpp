@@ -21,12 +21,16 @@ struct SyntheticOptions {
   bool gauge = false;             // strain from the internal gauges (else the platens: the ram)
   double load_cell_offset = 0.0;  // Pa added to every stress (a load cell zeroed wrongly)
   double confining_label_factor = 1.0;  // the label is this x the true confinement
+  bool lateral = false;           // also a lateral_strain column (the boundary spheres', as a gauge)
 };
 
 // `points` evenly spaced along a curve's length in the plane (strain / strain_scale, stress /
 // stress_scale), as a hand digitizer spaces its clicks; the first and last rows kept.
 std::vector<std::pair<double, double>> digitize(const std::vector<double>& strain, const std::vector<double>& stress,
                                                 int points, double strain_scale, double stress_scale);
+// The same points as rows of the curve: (j, w) is (1 - w) x row j - 1 + w x row j.
+std::vector<std::pair<std::size_t, double>> digitized_rows(const std::vector<double>& strain, const std::vector<double>& stress,
+                                                           int points, double strain_scale, double stress_scale);
 
 // Runs the tests (`jobs` at once) and writes nothing: the dataset (stress_measure sigma_1, its
 // uncertainty the noise's sd, laboratory E and nu from the unconfined test's gauges when p = 0 is
