@@ -34,6 +34,29 @@ std::pair<double, double> at_strain(const Curve& c, const std::vector<double>& y
   const double slope = hi > lo ? (value(hi) - value(lo)) / (hi - lo) : 0.0;
   return {value(e), slope};
 }
+
+// A segment's running sums over its points, and the residual they make.
+struct SegmentSums {
+  int points = 0;
+  double sum = 0.0, sum2 = 0.0, var = 0.0, chi = 0.0;
+  void add(double d, double v) {
+    ++points;
+    sum += d;
+    sum2 += d * d;
+    var += v;
+    chi += d * d / v;
+  }
+  SegmentResidual residual() const {
+    SegmentResidual r;
+    r.points = points;
+    if (points == 0) return r;
+    r.mean = sum / points;
+    r.rms = std::sqrt(sum2 / points);
+    r.sd = std::sqrt(var / points);
+    r.chi2 = chi / points;
+    return r;
+  }
+};
 }  // namespace
 
 std::vector<double> sample_curve(const Curve& computed, const std::vector<double>& strains) {
@@ -76,62 +99,33 @@ CurveResidual curve_residual(const Curve& measured, const Curve& computed, doubl
   r.measured_peak = *peak;
   r.computed_peak = *std::max_element(computed.sigma_1.begin(), computed.sigma_1.end());
   const double q_peak = r.measured_peak - p;
-  std::array<double, 4> sum{}, sum2{}, var_sum{}, chi_sum{};
-  double all2 = 0.0;
-  int all = 0;
+  std::array<SegmentSums, 3> stress, lateral_sums;  // toe, linear, pre_peak
+  SegmentSums all, lateral_all;
   const double window = std::max(u_strain, (computed.strain.back() - computed.strain.front()) / computed.strain.size());
-  std::array<double, 3> lat_sum{}, lat_sum2{}, lat_var_sum{}, lat_chi_sum{};
-  double lat_all2 = 0.0;
-  int lat_all = 0;
   for (std::size_t i = 0; i < i_peak; ++i) {
     const auto [s, slope] = at_strain(computed, computed.sigma_1, measured.strain[i], window);
     if (!std::isfinite(s)) continue;
+    const auto k = static_cast<std::size_t>(segment_of(measured.sigma_1[i] - p, q_peak));
     if (lateral && std::isfinite(measured.lateral[i])) {
       const auto [l, l_slope] = at_strain(computed, computed.lateral, measured.strain[i], window);
       const double mv = errors.lateral_model_variance.empty() || !std::isfinite(errors.lateral_model_variance[i])
                             ? 0.0
                             : errors.lateral_model_variance[i];
       const double var = errors.lateral_strain * errors.lateral_strain + l_slope * l_slope * u_strain * u_strain + mv;
-      const double d = measured.lateral[i] - l;
-      const auto k = static_cast<std::size_t>(segment_of(measured.sigma_1[i] - p, r.measured_peak - p));
-      ++r.lateral[k].points;
-      lat_sum[k] += d;
-      lat_sum2[k] += d * d;
-      lat_var_sum[k] += var;
-      lat_chi_sum[k] += d * d / var;
-      lat_all2 += d * d;
-      ++lat_all;
+      lateral_sums[k].add(measured.lateral[i] - l, var);
+      lateral_all.add(measured.lateral[i] - l, var);
     }
     const double model_var = errors.model_variance.empty() || !std::isfinite(errors.model_variance[i]) ? 0.0
                                                                                                       : errors.model_variance[i];
     const double var = u_stress * u_stress + slope * slope * u_strain * u_strain + model_var;
-    const double q = measured.sigma_1[i] - p;
-    const CurveSegment seg = segment_of(q, q_peak);
-    const double d = measured.sigma_1[i] - s;
-    const auto k = static_cast<std::size_t>(seg);
-    ++r.segment[k].points;
-    sum[k] += d;
-    sum2[k] += d * d;
-    var_sum[k] += var;
-    chi_sum[k] += d * d / var;
-    all2 += d * d;
-    ++all;
+    stress[k].add(measured.sigma_1[i] - s, var);
+    all.add(measured.sigma_1[i] - s, var);
   }
   for (std::size_t k = 0; k < 3; ++k) {
-    if (r.segment[k].points == 0) continue;
-    r.segment[k].mean = sum[k] / r.segment[k].points;
-    r.segment[k].rms = std::sqrt(sum2[k] / r.segment[k].points);
-    r.segment[k].sd = std::sqrt(var_sum[k] / r.segment[k].points);
-    r.segment[k].chi2 = chi_sum[k] / r.segment[k].points;
+    r.segment[k] = stress[k].residual();
+    r.lateral[k] = lateral_sums[k].residual();
   }
-  for (std::size_t k = 0; k < 3; ++k) {
-    if (r.lateral[k].points == 0) continue;
-    r.lateral[k].mean = lat_sum[k] / r.lateral[k].points;
-    r.lateral[k].rms = std::sqrt(lat_sum2[k] / r.lateral[k].points);
-    r.lateral[k].sd = std::sqrt(lat_var_sum[k] / r.lateral[k].points);
-    r.lateral[k].chi2 = lat_chi_sum[k] / r.lateral[k].points;
-  }
-  r.lateral_rms = lat_all > 0 ? std::sqrt(lat_all2 / lat_all) : 0.0;
+  r.lateral_rms = lateral_all.residual().rms;
   SegmentResidual& pk = r.segment[static_cast<std::size_t>(CurveSegment::peak)];
   pk.points = 1;
   pk.mean = r.measured_peak - r.computed_peak;
@@ -139,7 +133,7 @@ CurveResidual curve_residual(const Curve& measured, const Curve& computed, doubl
   pk.sd = std::sqrt(u_stress * u_stress + errors.peak_model_variance);
   pk.chi2 = (pk.mean / pk.sd) * (pk.mean / pk.sd);
   r.post_peak_points = static_cast<int>(measured.sigma_1.size() - i_peak - 1);
-  r.rms = all > 0 ? std::sqrt(all2 / all) : 0.0;
+  r.rms = all.residual().rms;
   r.rms_relative = r.rms / r.measured_peak;
   return r;
 }
