@@ -2,7 +2,7 @@
 # Bit-for-bit regression between two rockdem binaries (a refactor must not change a single digit):
 #   scripts/compare-builds.sh OLD_ROCKDEM NEW_ROCKDEM [WORKDIR]
 # Runs a set of small laboratory tests (every protocol, both lateral boundaries, both loading
-# modes, rigid / frictional / glued / FEM platens) on one small packing with each binary and
+# modes, rigid / frictional / glued / FEM platens, and each effect of the catalogue) on one small packing with each binary and
 # compares history.csv, cracks.csv and summary.json (without the wall-clock fields). Prints one
 # line per case and exits non-zero if any output differs. About 5 min per binary on 2 cores.
 # Outputs already in WORKDIR/old (from an earlier comparison with the same OLD_ROCKDEM) are reused.
@@ -19,6 +19,14 @@ cases=(
   "tension|--set test.type=tension --set test.max_strain=0.002"
   "friction_glued|--set platens.friction=0.3 --set platens.interface=glued --set test.max_strain=0.003"
   "fem_platens|--set platens.type=fem --set platens.refinements=1 --set platens.friction=0.3 --set test.max_strain=0.003"
+  # Every effect of the catalogue that changes the engine's state (end friction is platens.friction
+  # above): an engine change can reach a path that no protocol takes (stop 21: deriving K_n from
+  # D_eq changed the microcracks' cracked bonds, which the protocols above do not have).
+  "effect_microcracks|--set effects.microcracks.fraction=0.3 --set test.max_strain=0.006"
+  "effect_bond_strength|--set effects.bond_strength.lognormal_cv=0.5 --set test.max_strain=0.006"
+  "effect_end_non_flatness|--set effects.end_non_flatness.random_um=1 --set test.max_strain=0.006"
+  "effect_machine_compliance|--set effects.machine_compliance.stiffness_N_per_m=2e7 --set test.max_strain=0.006"
+  "effect_bond_moments|--set effects.bond_moments.bending_stiffness_factor=0.5 --set test.max_strain=0.006"
 )
 mkdir -p "$work"
 [ -f "$work/packing/packing.csv" ] || "$old" pack "${small[@]}" --out "$work/packing" > /dev/null

@@ -2,7 +2,10 @@
 // stress relief. A fraction of the bonds start broken in tension (cohesionless: no tension, no
 // cohesion, friction phi, Section 2.3) with their faces apart by a gap g = e D_0, e drawn uniformly
 // on [0, max_gap_strain] and D_0 the bond's length: the crack carries nothing until its spheres
-// approach by g (D_eq = D_0 - g), then compression with the bond's K_n. Under load the cracks close
+// approach by g (D_eq = D_0 - g), then compression with K_n = pi E_c D_eq / 4 of that D_eq (Sec.
+// 4.1, as for every contact): (1 - e) times the intact bond's. Before commit c3d846b the intact
+// bond's K_n was kept; that difference of at most max_gap_strain in K_n is enough to give a
+// 300-sphere specimen another realization (README, "The measured-data loop"). Under load the cracks close
 // one by one: the stress-strain curve starts soft and concave and stiffens towards the intact
 // modulus (the "crack-closure" toe of laboratory curves on granite), and confinement closes them
 // before axial loading starts.
