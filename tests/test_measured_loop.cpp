@@ -42,7 +42,7 @@ Curve linear_curve(double E, double q_peak, double p, int n) {
 
 TEST(CurveResidual, ExactMatchHasNoResidualAndEverySegmentIsScored) {
   const Curve c = linear_curve(50e9, 200e6, 10e6, 100);
-  const CurveResidual r = curve_residual(c, c, 10e6, {1e6, 0.0, {}, 0.0});
+  const CurveResidual r = curve_residual(c, c, 10e6, {1e6, 0.0, {}, 0.0, 0.0, {}});
   for (CurveSegment s : scored_segments) {
     EXPECT_GT(r.segment[static_cast<std::size_t>(s)].points, 0) << segment_name(s);
     EXPECT_NEAR(r.segment[static_cast<std::size_t>(s)].mean, 0.0, 1e-6);
@@ -61,7 +61,7 @@ TEST(CurveResidual, AnOffsetReadsAsItsSizeOverTheUncertaintyInEverySegment) {
   const Curve computed = linear_curve(50e9, 200e6, 0.0, 100);
   Curve measured = computed;
   for (double& s : measured.sigma_1) s += 5e6;
-  const CurveResidual r = curve_residual(measured, computed, 0.0, {2e6, 0.0, {}, 0.0});
+  const CurveResidual r = curve_residual(measured, computed, 0.0, {2e6, 0.0, {}, 0.0, 0.0, {}});
   for (std::size_t k = 0; k < 4; ++k) {
     EXPECT_NEAR(r.segment[k].mean, 5e6, 1.0);
     EXPECT_NEAR(r.segment[k].chi2, 6.25, 1e-9);  // (5 / 2)^2
@@ -122,13 +122,13 @@ TEST(CurveResidual, LateralStrainAddsThreeSegmentsReadLikeTheStress) {
 TEST(CurveResidual, StrainErrorEntersThroughTheSlopeAndModelScatterAddsToTheVariance) {
   const double E = 50e9, u_s = 1e6, u_e = 1e-4;
   const Curve c = linear_curve(E, 200e6, 0.0, 400);
-  const CurveResidual r = curve_residual(c, c, 0.0, {u_s, u_e, {}, 0.0});
+  const CurveResidual r = curve_residual(c, c, 0.0, {u_s, u_e, {}, 0.0, 0.0, {}});
   // On the straight rise var = u_s^2 + (E u_e)^2: sd = sqrt(1 + 25) MPa (the toe's first points
   // see the chord from the curve's start, still slope E).
   EXPECT_NEAR(r.segment[1].sd, std::sqrt(u_s * u_s + E * E * u_e * u_e), 1e-6 * r.segment[1].sd);
   EXPECT_NEAR(r.segment[3].sd, u_s, 1e-9);  // the peak: stress alone
   const std::vector<double> model_var(c.strain.size(), 9e12);  // (3 MPa)^2
-  const CurveResidual m = curve_residual(c, c, 0.0, {u_s, u_e, model_var, 16e12});
+  const CurveResidual m = curve_residual(c, c, 0.0, {u_s, u_e, model_var, 16e12, 0.0, {}});
   EXPECT_NEAR(m.segment[1].sd, std::sqrt(u_s * u_s + E * E * u_e * u_e + 9e12), 1e-6 * m.segment[1].sd);
   EXPECT_NEAR(m.segment[3].sd, std::sqrt(u_s * u_s + 16e12), 1e-3);
 }
@@ -137,13 +137,13 @@ TEST(CurveResidual, RefusesWhatItCannotCompare) {
   const Curve c = linear_curve(50e9, 200e6, 0.0, 10);
   Curve back = c;
   std::swap(back.strain[3], back.strain[4]);
-  EXPECT_THROW(curve_residual(c, back, 0.0, {1e6, 0.0, {}, 0.0}), std::invalid_argument);
-  EXPECT_THROW(curve_residual(c, c, 0.0, {0.0, 0.0, {}, 0.0}), std::invalid_argument);
-  EXPECT_THROW(curve_residual(c, c, 0.0, {1e6, 0.0, {1.0, 2.0}, 0.0}), std::invalid_argument);
+  EXPECT_THROW(curve_residual(c, back, 0.0, {1e6, 0.0, {}, 0.0, 0.0, {}}), std::invalid_argument);
+  EXPECT_THROW(curve_residual(c, c, 0.0, {0.0, 0.0, {}, 0.0, 0.0, {}}), std::invalid_argument);
+  EXPECT_THROW(curve_residual(c, c, 0.0, {1e6, 0.0, {1.0, 2.0}, 0.0, 0.0, {}}), std::invalid_argument);
 }
 
 TEST(CurveResidual, SampledCurveIsLinearBetweenRowsAndNanOutside) {
-  const Curve c{{0.0, 1e-3, 2e-3}, {0.0, 50e6, 60e6}};
+  const Curve c{{0.0, 1e-3, 2e-3}, {0.0, 50e6, 60e6}, {}};
   const std::vector<double> v = sample_curve(c, {5e-4, 1.5e-3, 3e-3, -1e-4});
   EXPECT_NEAR(v[0], 25e6, 1e-6);
   EXPECT_NEAR(v[1], 55e6, 1e-6);

@@ -35,6 +35,9 @@ std::pair<double, double> at_strain(const Curve& c, const std::vector<double>& y
   return {value(e), slope};
 }
 
+// A model variance at point i: 0 where none is given (an empty list or a NaN: no sample there).
+double variance_at(const std::vector<double>& v, std::size_t i) { return v.empty() || !std::isfinite(v[i]) ? 0.0 : v[i]; }
+
 // A segment's running sums over its points, and the residual they make.
 struct SegmentSums {
   int points = 0;
@@ -108,16 +111,12 @@ CurveResidual curve_residual(const Curve& measured, const Curve& computed, doubl
     const auto k = static_cast<std::size_t>(segment_of(measured.sigma_1[i] - p, q_peak));
     if (lateral && std::isfinite(measured.lateral[i])) {
       const auto [l, l_slope] = at_strain(computed, computed.lateral, measured.strain[i], window);
-      const double mv = errors.lateral_model_variance.empty() || !std::isfinite(errors.lateral_model_variance[i])
-                            ? 0.0
-                            : errors.lateral_model_variance[i];
-      const double var = errors.lateral_strain * errors.lateral_strain + l_slope * l_slope * u_strain * u_strain + mv;
+      const double var = errors.lateral_strain * errors.lateral_strain + l_slope * l_slope * u_strain * u_strain +
+                         variance_at(errors.lateral_model_variance, i);
       lateral_sums[k].add(measured.lateral[i] - l, var);
       lateral_all.add(measured.lateral[i] - l, var);
     }
-    const double model_var = errors.model_variance.empty() || !std::isfinite(errors.model_variance[i]) ? 0.0
-                                                                                                      : errors.model_variance[i];
-    const double var = u_stress * u_stress + slope * slope * u_strain * u_strain + model_var;
+    const double var = u_stress * u_stress + slope * slope * u_strain * u_strain + variance_at(errors.model_variance, i);
     stress[k].add(measured.sigma_1[i] - s, var);
     all.add(measured.sigma_1[i] - s, var);
   }

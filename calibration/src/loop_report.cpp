@@ -30,7 +30,7 @@ json residual_json(const CurveResidual& r) {
   json j = {{"confining_MPa", r.confining_pressure * 1e-6}, {"segments", seg}, {"post_peak_points_not_scored", r.post_peak_points},
             {"measured_peak_MPa", r.measured_peak * 1e-6}, {"computed_peak_MPa", r.computed_peak * 1e-6},
             {"rms_pre_peak_MPa", r.rms * 1e-6}, {"rms_pre_peak_relative", r.rms_relative}};
-  if (r.lateral[0].points + r.lateral[1].points + r.lateral[2].points > 0) {
+  if (r.has_lateral()) {
     json lat = json::object();
     for (std::size_t g = 0; g < 3; ++g) {
       const SegmentResidual& l = r.lateral[g];
@@ -183,7 +183,7 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
     md << " | " << f4(chi) << " |\n";
   }
   bool lateral = false;
-  for (const CurveResidual& r : o.base.residual) lateral = lateral || r.lateral_rms > 0.0 || r.lateral[1].points > 0;
+  for (const CurveResidual& r : o.base.residual) lateral = lateral || r.has_lateral();
   if (lateral) {
     md << "\nLateral strain (measured - computed, expansion positive; uncertainty " << f4(o.uncertainty_lateral_strain)
        << " a reading), mean / rms by segment:\n\n| p (MPa) | toe | linear | pre-peak | chi2 |\n|---|---|---|---|---|\n";

@@ -32,13 +32,10 @@ std::vector<std::pair<std::size_t, double>> digitized_rows(const std::vector<dou
   return out;
 }
 
-std::vector<std::pair<double, double>> digitize(const std::vector<double>& strain, const std::vector<double>& stress,
-                                                int n, double strain_scale, double stress_scale) {
-  std::vector<std::pair<double, double>> out;
-  for (const auto& [j, t] : digitized_rows(strain, stress, n, strain_scale, stress_scale))
-    out.emplace_back((1 - t) * strain[j - 1] + t * strain[j], (1 - t) * stress[j - 1] + t * stress[j]);
-  return out;
-}
+namespace {
+// A column of the curve at a point digitized_rows gave.
+double at_row(const std::vector<double>& v, std::size_t j, double w) { return (1 - w) * v[j - 1] + w * v[j]; }
+}  // namespace
 
 Dataset synthetic_dataset(const std::string& name, const dem::Parameters& p, const dem::Particles& packing,
                           const SyntheticOptions& o, int jobs) {
@@ -72,16 +69,15 @@ Dataset synthetic_dataset(const std::string& name, const dem::Parameters& p, con
       strain.push_back(o.gauge ? e.gauge_axial_strain[i] : e.curve[i].first);
       stress.push_back(e.curve[i].second);
     }
-    for (const auto& [j, w] : digitized_rows(strain, stress, o.points, strain_scale, stress_scale)) {
-      const double x = (1 - w) * strain[j - 1] + w * strain[j], y = (1 - w) * stress[j - 1] + w * stress[j];
-      t.axial_strain.push_back(x + o.noise_fraction * strain_scale * normal(rng));
-      t.sigma_1.push_back(y + o.noise_fraction * stress_scale * normal(rng) + o.load_cell_offset);
+    const auto rows = digitized_rows(strain, stress, o.points, strain_scale, stress_scale);
+    for (const auto& [j, w] : rows) {
+      t.axial_strain.push_back(at_row(strain, j, w) + o.noise_fraction * strain_scale * normal(rng));
+      t.sigma_1.push_back(at_row(stress, j, w) + o.noise_fraction * stress_scale * normal(rng) + o.load_cell_offset);
     }
     // Drawn after the curve's own noise, so a dataset without lateral strain is what it was.
     if (o.lateral)
-      for (const auto& [j, w] : digitized_rows(strain, stress, o.points, strain_scale, stress_scale))
-        t.lateral_strain.push_back((1 - w) * e.lateral_strain[j - 1] + w * e.lateral_strain[j] +
-                                   o.noise_fraction * lateral_scale * normal(rng));
+      for (const auto& [j, w] : rows)
+        t.lateral_strain.push_back(at_row(e.lateral_strain, j, w) + o.noise_fraction * lateral_scale * normal(rng));
     t.peak_sigma_1 = *std::max_element(t.sigma_1.begin(), t.sigma_1.end());
     if (e.confining_pressure == 0.0) {
       // A gauge nu outside (-1, 0.5) is no elastic constant (the window is already dilatant, or

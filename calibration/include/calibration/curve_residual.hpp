@@ -69,6 +69,7 @@ struct CurveResidual {
   // mean, rms and sd in strain, and the rms over every compared pre-peak point.
   std::array<SegmentResidual, 3> lateral;
   double lateral_rms = 0.0;
+  bool has_lateral() const { return lateral[0].points + lateral[1].points + lateral[2].points > 0; }
 };
 
 // A curve as the loop compares it: axial strain (the dataset's measure) and sigma_1 (Pa), and the

@@ -25,10 +25,9 @@ struct SyntheticOptions {
 };
 
 // `points` evenly spaced along a curve's length in the plane (strain / strain_scale, stress /
-// stress_scale), as a hand digitizer spaces its clicks; the first and last rows kept.
-std::vector<std::pair<double, double>> digitize(const std::vector<double>& strain, const std::vector<double>& stress,
-                                                int points, double strain_scale, double stress_scale);
-// The same points as rows of the curve: (j, w) is (1 - w) x row j - 1 + w x row j.
+// stress_scale), as a hand digitizer spaces its clicks; the first and last rows kept. Each point
+// as rows of the curve, (j, w): (1 - w) x row j - 1 + w x row j, so any column of the curve (the
+// lateral strain too) is read at the same points.
 std::vector<std::pair<std::size_t, double>> digitized_rows(const std::vector<double>& strain, const std::vector<double>& stress,
                                                            int points, double strain_scale, double stress_scale);
 
