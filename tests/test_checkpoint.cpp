@@ -80,6 +80,13 @@ TEST(Checkpoint, UniaxialResumedAfterDamageEqualsUninterrupted) {
   resume_equals_uninterrupted(small_specimen(), 45000);  // past crack initiation
 }
 
+// The rolling moments of broken contacts (effect rolling_resistance) are state the resume restores.
+TEST(Checkpoint, RollingResistanceResumedAfterDamageEqualsUninterrupted) {
+  Parameters p = small_specimen();
+  p.effects["rolling_resistance.rolling_friction"] = 0.3;
+  resume_equals_uninterrupted(p, 45000);
+}
+
 TEST(Checkpoint, IncrementalLoadingResumeEqualsUninterrupted) {
   Parameters p = small_specimen();
   p.test.loading = LoadingMode::incremental;

@@ -381,3 +381,99 @@ TEST(Effects, BondMomentsBreakABondAtTheRimStrength) {
     EXPECT_EQ(sim->particles().torque[1].norm(), 0.0);  // F_n = 0: the broken contact carries nothing
   }
 }
+
+namespace {
+
+// Two spheres of radius r, both kinematic, unbonded and pressed together by `overlap` (m) past the
+// equilibrium distance a late contact is born with: they start beyond bonding reach and are moved in.
+std::unique_ptr<Simulation> pressed_pair(const Parameters& p, double r, double overlap) {
+  Particles s;
+  s.resize(2);
+  const double d_eq = new_contact_equilibrium_distance(p.contact, r, r);
+  s.position[1] = Vec3(d_eq + 0.02 * r, 0.0, 0.0);
+  s.radius = {r, r};
+  s.set_masses(2650, 1);
+  s.prescribed = {1, 1};
+  auto sim = make_bonded_simulation(std::move(s), p);
+  EXPECT_EQ(sim->contacts().count(BondState::bonded), 0u);
+  sim->particles().position[1].x() = d_eq - overlap;
+  sim->set_time_step(1e-8);
+  sim->step();
+  return sim;
+}
+
+Parameters rolling_parameters(double mu_r, double f_r) {
+  Parameters p = read_parameters("", {"effects.rolling_resistance.rolling_friction=" + std::to_string(mu_r),
+                                      "effects.rolling_resistance.rolling_stiffness_factor=" + std::to_string(f_r)});
+  p.integration.local_damping = 0.0;
+  return p;
+}
+
+}  // namespace
+
+// Closed form for two unbonded spheres of radius r pressed together (F_n = K_n delta) and rolled on
+// each other without slip (A spun by +omega, B by -omega about an axis on the contact plane, so the
+// contact points move together and the shear spring stays unloaded): after a rotation theta of
+// each, the relative rotation is 2 theta and the moment on B is +2 k_r theta (on A the opposite),
+// k_r = f_r K_s R_r^2, R_r = r / 2, until it slips at mu_r R_r F_n, where it stays while rolling on.
+TEST(Effects, RollingResistanceFollowsItsSpringAndSlipsAtTheRollingFriction) {
+  const double r = 0.7e-3, mu_r = 0.2, f_r = 1.5, overlap = 1e-6;
+  const Parameters p = rolling_parameters(mu_r, f_r);
+  auto sim = pressed_pair(p, r, overlap);
+  ASSERT_EQ(sim->contacts().size(), 1u);
+  ASSERT_EQ(sim->contacts().state[0], BondState::residual);
+  const double d_eq = sim->contacts().equilibrium_distance[0], kn = pi * p.contact.E_c * d_eq / 4.0;
+  const double ks = p.contact.ks_kn * kn, fn = kn * overlap, r_r = 0.5 * r;
+  const double k_r = f_r * ks * r_r * r_r, m_limit = mu_r * r_r * fn;
+  EXPECT_NEAR(sim->particles().force[1].x(), fn, 1e-9 * fn);
+  const double theta_slip = m_limit / (2.0 * k_r);
+  const double dtheta = 0.2 * theta_slip / 1000.0;  // per step and sphere: elastic for 1000 steps
+  auto roll = [&](int n) {
+    sim->particles().angular_velocity[0] = Vec3(0, 0, dtheta / 1e-8);
+    sim->particles().angular_velocity[1] = Vec3(0, 0, -dtheta / 1e-8);
+    sim->run(n);
+  };
+  roll(1000);
+  const Particles& s = sim->particles();
+  const double m = 2.0 * k_r * 1000 * dtheta;
+  EXPECT_NEAR(s.torque[1].z(), m, 1e-6 * m);
+  EXPECT_NEAR(s.torque[0].z(), -m, 1e-6 * m);
+  EXPECT_LT(s.torque[1].head<2>().norm(), 1e-9 * m);
+  EXPECT_LT(std::abs(s.force[1].y()), 1e-9 * fn);  // rolling without slip: no shear force
+  EXPECT_NEAR(sim->energy().rolling_spring, 0.5 * m * m / k_r, 1e-6 * m * m / k_r);
+  roll(9000);  // to 2 theta_slip: slipping
+  EXPECT_NEAR(s.torque[1].z(), m_limit, 1e-9 * m_limit);
+  EXPECT_NEAR(s.torque[0].z(), -m_limit, 1e-9 * m_limit);
+  // Released: the contact opens and its moment is gone.
+  sim->particles().angular_velocity[0].setZero();
+  sim->particles().angular_velocity[1].setZero();
+  sim->particles().position[1].x() = d_eq + 0.01 * r;
+  sim->step();
+  EXPECT_EQ(sim->contacts().bond_moment[0].norm(), 0.0);
+  EXPECT_EQ(sim->particles().torque[1].norm(), 0.0);
+}
+
+// Bonds are the bond_moments effect's: an intact bond rolled the same way carries no rolling moment,
+// and without the effect an unbonded contact rolls freely (the paper's model).
+TEST(Effects, RollingResistanceLeavesBondsAndThePapersModelAlone) {
+  const double r = 0.7e-3, theta = 1e-4;
+  {
+    auto sim = bonded_pair(rolling_parameters(0.2, 1.0), r);
+    ASSERT_EQ(sim->contacts().state[0], BondState::bonded);
+    sim->particles().angular_velocity[0] = Vec3(0, 0, theta / (1000 * 1e-8));
+    sim->particles().angular_velocity[1] = Vec3(0, 0, -theta / (1000 * 1e-8));
+    sim->run(1000);
+    EXPECT_EQ(sim->contacts().bond_moment[0].norm(), 0.0);
+    EXPECT_EQ(sim->energy().rolling_spring, 0.0);
+  }
+  {
+    Parameters off = rolling_parameters(0.2, 1.0);
+    off.effects.clear();
+    auto sim = pressed_pair(off, r, 1e-6);
+    sim->particles().angular_velocity[0] = Vec3(0, 0, theta / (1000 * 1e-8));
+    sim->particles().angular_velocity[1] = Vec3(0, 0, -theta / (1000 * 1e-8));
+    sim->run(1000);
+    EXPECT_LT(std::abs(sim->particles().torque[1].z()), 1e-12);
+    EXPECT_FALSE(sim->contacts().bond_moment_springs);
+  }
+}

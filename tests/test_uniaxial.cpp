@@ -10,6 +10,8 @@
 #include <omp.h>
 
 #include <cstdio>
+#include <string>
+#include <tuple>
 
 using namespace dem;
 using test_support::small_specimen;
@@ -87,25 +89,33 @@ TEST(Uniaxial, HalvingTheStrainRateChangesTheCurveAndStrengthLittle) {
   EXPECT_NEAR(rb.axial.macro.peak_stress / ra.axial.macro.peak_stress, 1.0, 0.05);
 }
 
+// The paper's model, and with the rolling moments of broken contacts (effect rolling_resistance),
+// which the gather adds per sphere in contact order as the forces.
 TEST(Determinism, OneTwoAndThreeThreadsGiveIdenticalForces) {
-  const Parameters p = small_specimen();
-  auto run = [&](int threads) {
-    omp_set_num_threads(threads);
-    auto sim = make_bonded_simulation(packing(), p);
-    Parameters q = p;
-    q.test.max_strain = 0.004;  // well into cracking
-    run_laboratory_test(*sim, q);
-    return std::make_pair(sim->particles().force, sim->failures().size());
-  };
-  const auto one = run(1);
-  // Two threads, and three on two cores: their shares of the loops follow their measured speeds
-  // (work_split.hpp) and so differ from run to run, which must change nothing.
-  for (const int threads : {2, 3}) {
-    const auto many = run(threads);
-    ASSERT_EQ(one.first.size(), many.first.size());
-    EXPECT_EQ(one.second, many.second) << threads << " threads";
-    for (std::size_t i = 0; i < one.first.size(); ++i)
-      EXPECT_EQ(one.first[i], many.first[i]) << "particle " << i << ", " << threads << " threads";
+  Parameters rolling = small_specimen();
+  rolling.effects["rolling_resistance.rolling_friction"] = 0.3;
+  for (const Parameters& p : {small_specimen(), rolling}) {
+    auto run = [&](int threads) {
+      omp_set_num_threads(threads);
+      auto sim = make_bonded_simulation(packing(), p);
+      Parameters q = p;
+      q.test.max_strain = 0.004;  // well into cracking
+      run_laboratory_test(*sim, q);
+      return std::make_tuple(sim->particles().force, sim->particles().torque, sim->failures().size());
+    };
+    const auto one = run(1);
+    // Two threads, and three on two cores: their shares of the loops follow their measured speeds
+    // (work_split.hpp) and so differ from run to run, which must change nothing.
+    for (const int threads : {2, 3}) {
+      const auto many = run(threads);
+      const std::string what = std::to_string(threads) + " threads" + (p.effects.empty() ? "" : ", rolling resistance");
+      ASSERT_EQ(std::get<0>(one).size(), std::get<0>(many).size());
+      EXPECT_EQ(std::get<2>(one), std::get<2>(many)) << what;
+      for (std::size_t i = 0; i < std::get<0>(one).size(); ++i) {
+        EXPECT_EQ(std::get<0>(one)[i], std::get<0>(many)[i]) << "particle " << i << ", " << what;
+        EXPECT_EQ(std::get<1>(one)[i], std::get<1>(many)[i]) << "particle " << i << ", " << what;
+      }
+    }
   }
   omp_set_num_threads(omp_get_num_procs());
 }

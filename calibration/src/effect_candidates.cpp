@@ -23,6 +23,9 @@ const std::vector<EffectCandidate>& effect_candidates() {
       {"end_friction", "platen_friction", 0.0, 0.6, 0.3, false, "Coulomb coefficient of steel on rock, 0 to 0.6"},
       {"bond_moments", "moment_stiffness_factor", 0.0, 2.0, 1.0, false,
        "beta_b = beta_t: 1 is a beam of the bond's section, 2 twice as stiff"},
+      {"rolling_resistance", "rolling_friction", 0.0, 0.6, 0.2, false,
+       "mu_r of broken contacts: 0 rolls freely, ~0.1-0.5 the range that models grain shape in bonded-particle "
+       "models of rock and sand; beyond 0.6 a contact resists rolling more than most grains slide"},
   };
   return all;
 }
@@ -69,6 +72,8 @@ dem::Parameters with_effect(const dem::Parameters& base, const EffectCandidate& 
     set_key(p, e, "random_um", v * p.specimen.height);  // SI: metres
   } else if (e == "end_friction") {
     p.platens.friction = v;
+  } else if (e == "rolling_resistance") {
+    set_key(p, e, "rolling_friction", v);
   } else if (e == "bond_moments") {
     set_key(p, e, "bending_stiffness_factor", v);
     set_key(p, e, "twisting_stiffness_factor", v);

@@ -47,6 +47,7 @@ void ContactList::set_contact_parameters(const ContactParameters& p) {
 }
 
 void ContactList::enable_bond_moments() {
+  if (bond_moment_springs) return;  // (bond moments and rolling resistance both ask for them)
   bond_moment_springs = true;
   bending_stiffness.assign(size(), 0.0);
   twisting_stiffness.assign(size(), 0.0);

@@ -12,6 +12,7 @@ std::unique_ptr<Effect> make_machine_compliance();
 std::unique_ptr<Effect> make_end_non_flatness();
 std::unique_ptr<Effect> make_end_friction();
 std::unique_ptr<Effect> make_bond_moments();
+std::unique_ptr<Effect> make_rolling_resistance();
 
 const std::vector<std::unique_ptr<Effect>>& effect_catalogue() {
   static const std::vector<std::unique_ptr<Effect>> all = [] {
@@ -22,6 +23,7 @@ const std::vector<std::unique_ptr<Effect>>& effect_catalogue() {
     v.push_back(make_end_non_flatness());
     v.push_back(make_end_friction());
     v.push_back(make_bond_moments());
+    v.push_back(make_rolling_resistance());
     return v;
   }();
   return all;

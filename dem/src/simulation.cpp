@@ -74,6 +74,7 @@ void Simulation::find_bond_moments() {
   bond_moments_ = false;
   for (std::size_t k = 0; c.bond_moment_springs && k < c.size() && !bond_moments_; ++k)
     bond_moments_ = c.bending_stiffness[k] > 0.0 || c.twisting_stiffness[k] > 0.0;
+  rolling_ = c.bond_moment_springs && c.rolling_resistance();
 }
 
 void Simulation::build_adjacency() {
@@ -114,6 +115,11 @@ double Simulation::critical_time_step() const {
       kr[i] += c.bending_stiffness[k] + c.twisting_stiffness[k];
       kr[j] += c.bending_stiffness[k] + c.twisting_stiffness[k];
     }
+    if (rolling_) {  // every pair of the list may touch and roll before the next update
+      const double k_roll = rolling_stiffness(k);
+      kr[i] += k_roll;
+      kr[j] += k_roll;
+    }
   }
   for (const Wall& w : walls_) {
     for (const std::int32_t i : w.candidates) {
@@ -153,7 +159,8 @@ void Simulation::compute_contact_forces() {
   // the full law (contact_law.hpp) for every contact the fast path left, while the block is still
   // in cache: one parallel pass over the contacts, one fork and join.
   const bool kernel = intact_bond_kernel_ && !dashpots && !bond_moments_;  // the kernel has no bond moments
-  const bool moments = bond_moments_;
+  const bool moments = bond_moments_, rolling = rolling_;
+  const double mu_r = c.rolling_friction;
   if (kernel && needs_full_law_.size() != c.size()) needs_full_law_.resize(c.size());  // when the list changes
   std::uint8_t* flags = needs_full_law_.data();
   constexpr std::int64_t block = 256;
@@ -189,6 +196,10 @@ void Simulation::compute_contact_forces() {
         if (moments && c.state[k] == BondState::bonded)
           rim = advance_bond_moment(c.bond_moment[k], c.normal[k], g.normal, wa, wb, dt, c.bending_stiffness[k],
                                     c.twisting_stiffness[k], c.rim_moment_factor[k]);
+        // A contact that enters the step unbonded rolls against its rolling spring (a bond that fails
+        // in this step starts from the zero moment its failure leaves, at the next step).
+        const bool rolls = rolling && c.state[k] != BondState::bonded;
+        if (rolls) advance_rolling_moment(c.bond_moment[k], c.normal[k], g.normal, wa, wb, dt, rolling_stiffness(k));
         c.normal[k] = g.normal;
         double cn = 0.0, cs = 0.0;
         Vec3 v_rel = Vec3::Zero();
@@ -214,6 +225,7 @@ void Simulation::compute_contact_forces() {
                             tan_phi, kn, ks, c.tensile_force_limit[k],
                             c.bond_moment_springs ? c.bond_moment[k] : no_bond_moment},
             g, tan_phi_r, released, release, cn, cs, v_rel, rim);
+        if (rolls) slip_rolling_moment(c.bond_moment[k], mu_r * rolling_radius(s.radius[ia], s.radius[ib]) * f.normal_force);
         c.force_on_b[k] = f.force_on_b;
         c.moment_direction[k] = g.normal.cross(f.shear_force_on_a);
         c.distance[k] = g.distance;
@@ -257,14 +269,16 @@ void Simulation::gather_forces() {
       s.force[i] = f;
       s.torque[i] = t;
     }
-    // The bond moments act on B and, reversed, on A (zero once a bond has failed).
-    if (bond_moments_) {
+    // The bond moments act on B and, reversed, on A (zero once a bond has failed), as the rolling
+    // moments of unbonded contacts do.
+    if (bond_moments_ || rolling_) {
+      const bool rolling = rolling_;
       for (std::int64_t i = i0; i < i1; ++i) {
         Vec3 t = Vec3::Zero();
         for (std::int32_t e = adjacency_start_[i]; e < adjacency_start_[i + 1]; ++e) {
           const std::int32_t entry = adjacency_[e];
           const std::int32_t k = entry >> 1;
-          if (c.state[k] != BondState::bonded) continue;
+          if (!rolling && c.state[k] != BondState::bonded) continue;
           t += (entry & 1) ? c.bond_moment[k] : Vec3(-c.bond_moment[k]);
         }
         s.torque[i] += t;
@@ -403,6 +417,7 @@ Energy Simulation::energy() const {
       if (c.bending_stiffness[k] > 0.0) e.bond_moment_spring += 0.5 * bending.squaredNorm() / c.bending_stiffness[k];
       if (c.twisting_stiffness[k] > 0.0) e.bond_moment_spring += 0.5 * twist * twist / c.twisting_stiffness[k];
     }
+    if (rolling_ && c.state[k] != BondState::bonded) e.rolling_spring += 0.5 * c.bond_moment[k].squaredNorm() / rolling_stiffness(k);
   }
   for (const Wall& w : walls_) {
     for (const std::int32_t i : w.candidates) {

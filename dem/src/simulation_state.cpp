@@ -24,9 +24,11 @@ void particles_io(IO& io, P& s) {
 template <class IO, class C>
 void contacts_io(IO& io, C& c) {
   // v2: the bond-moment fields only with bond moments; v3: K_n, K_s, tan(phi) derived; v4: the
-  // arms and F_n derived from the distance (issue 14)
-  io.tag("contacts.v4");
+  // arms and F_n derived from the distance (issue 14); v5: the rolling resistance's constants
+  io.tag("contacts.v5");
   io.value(c.bond_moment_springs);
+  io.value(c.rolling_friction);
+  io.value(c.rolling_stiffness_factor);
   ContactList::for_each_field(c, [&io](auto& v) { io.values(v); });
 }
 

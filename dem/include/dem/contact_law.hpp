@@ -12,6 +12,8 @@
 // (dem/simulation.cpp) from the shear force and the two lever arms returned here.
 //   - advance_bond_moment(): bending and twisting springs of a bond (effect `bond_moments`, off in
 //                            the paper's model), whose moments also load the bond's rim in Eqs. 4-5
+//   - advance_rolling_moment(), slip_rolling_moment(): rolling resistance of an unbonded contact
+//                            (effect `rolling_resistance`, off in the paper's model)
 //
 // Sign conventions: n points from sphere A to sphere B; F_n > 0 is compression. The paper writes Eq. 1
 // as the force "acting on sphere A" with the same n; physically a compressed contact pushes A along -n,
@@ -220,6 +222,25 @@ DEM_HOT_INLINE BondRimLoad advance_bond_moment(Vec3& moment, const Vec3& n_old, 
   const double twist = twist_old - twisting_stiffness * dtheta_t;
   moment = bending + twist * n;
   return {4.0 * rim_moment_factor * std::sqrt(bending.squaredNorm()), 2.0 * rim_moment_factor * std::abs(twist)};
+}
+
+// Effect `rolling_resistance`: an unbonded contact in compression resists the rolling of its spheres
+// on each other, as the angular grains of a broken rock do where spheres would roll freely: the
+// rolling resistance linear model (Iwashita & Oda 1998; Itasca PFC's rrlinear; type C of Ai et al.
+// 2011 without its dashpot). Its moment on B is a bending spring k_r = f_r K_s R_r^2 (R_r =
+// R_A R_B / (R_A + R_B)), advanced as a bond's (advance_bond_moment, no twist), whose size slips at
+// mu_r R_r F_n, F_n the Eq. 1 force of this step (zero: the contact has opened, no moment).
+inline double rolling_radius(double ra, double rb) { return ra * rb / (ra + rb); }
+
+DEM_HOT_INLINE void advance_rolling_moment(Vec3& moment, const Vec3& n_old, const Vec3& n, const Vec3& wa,
+                                           const Vec3& wb, double dt, double rolling_stiffness) {
+  advance_bond_moment(moment, n_old, n, wa, wb, dt, rolling_stiffness, 0.0, 0.0);
+  moment -= moment.dot(n) * n;  // rolling only: no twist, not even round-off's
+}
+
+DEM_HOT_INLINE void slip_rolling_moment(Vec3& moment, double moment_limit) {
+  const double m2 = moment.squaredNorm();
+  if (m2 > moment_limit * moment_limit) moment *= moment_limit / std::sqrt(m2);  // limit 0: no moment
 }
 
 // What an unbonded contact becomes when its spheres move apart past the release distance: a

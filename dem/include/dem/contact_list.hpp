@@ -28,7 +28,8 @@ struct ContactList {
   std::vector<double> bending_stiffness;     // k_b, N m/rad
   std::vector<double> twisting_stiffness;    // k_t, N m/rad
   std::vector<double> rim_moment_factor;     // moment-contribution factor / r_c, 1/m (BondRimLoad)
-  std::vector<Vec3> bond_moment;             // N m, the rotational springs' moment on B (-this on A)
+  std::vector<Vec3> bond_moment;             // N m, the rotational springs' moment on B (-this on A);
+                                             // an unbonded contact's rolling moment with rolling resistance
 
   // Results of the last force evaluation, gathered onto the spheres afterwards.
   std::vector<Vec3> force_on_b;
@@ -44,6 +45,12 @@ struct ContactList {
   double ks_kn = 0.0;            // K_s / K_n
   double tan_phi_intact = 0.0;   // tan(phi): bonded and cohesionless contacts
   double tan_phi_residual = 0.0; // tan(phi_r): residual and separated contacts
+  // Rolling resistance of unbonded contacts (effect rolling_resistance; 0: none, the paper's
+  // model): |M_r| <= mu_r R_r F_n, k_r = f_r K_s R_r^2 (advance_rolling_moment). Constants of the
+  // list, so a contact born at a rebuild has them as one born at bonding; its moment is bond_moment.
+  double rolling_friction = 0.0;          // mu_r
+  double rolling_stiffness_factor = 0.0;  // f_r
+  bool rolling_resistance() const { return rolling_friction > 0.0; }
   // The law's constants from the contact parameters (add and merge_neighbours set them).
   void set_contact_parameters(const ContactParameters& p);
   double kn(std::size_t k) const { return normal_stiffness(E_c, equilibrium_distance[k]); }
@@ -92,7 +99,7 @@ struct ContactList {
       std::apply([&](auto... field) { (f(to.*field, from.*field), ...); }, bond_moment_fields());
   }
 
-  // Sizes the bond-moment fields with the list, all zero (no spring yet).
+  // Sizes the bond-moment fields with the list, all zero (no spring yet); once only.
   void enable_bond_moments();
   std::size_t size() const { return a.size(); }
   void clear();

@@ -41,7 +41,10 @@ struct Energy {
   double normal_spring = 0.0;  // 1/2 K_n (D_eq - d)^2 over contacts carrying force
   double shear_spring = 0.0;   // 1/2 |F_s|^2 / K_s
   double bond_moment_spring = 0.0;  // 1/2 |M_b|^2 / k_b + 1/2 M_t^2 / k_t (effect bond_moments)
-  double total() const { return translational + rotational + normal_spring + shear_spring + bond_moment_spring; }
+  double rolling_spring = 0.0;      // 1/2 |M_r|^2 / k_r (effect rolling_resistance)
+  double total() const {
+    return translational + rotational + normal_spring + shear_spring + bond_moment_spring + rolling_spring;
+  }
 };
 
 struct StepTimers {
@@ -132,7 +135,12 @@ private:
   void integrate();
   void log_failures();
   void build_adjacency();
-  void find_bond_moments();  // sets bond_moments_ from the contacts' rotational springs
+  void find_bond_moments();  // sets bond_moments_ and rolling_ from the contacts' rotational springs
+  // k_r = f_r K_s R_r^2 of contact k (effect rolling_resistance, contact_law.hpp).
+  double rolling_stiffness(std::size_t k) const {
+    const double r = rolling_radius(particles_.radius[contacts_.a[k]], particles_.radius[contacts_.b[k]]);
+    return contacts_.rolling_stiffness_factor * contacts_.ks(k) * r * r;
+  }
   void check_stability() const;
 
   Parameters parameters_;
@@ -161,6 +169,7 @@ private:
   double r_min_ = 0.0;
   bool intact_bond_kernel_ = true;
   bool bond_moments_ = false;  // some bond has a bending or twisting spring (effect bond_moments)
+  bool rolling_ = false;       // unbonded contacts resist rolling (effect rolling_resistance)
   std::vector<std::uint8_t> needs_full_law_;  // per contact, from the kernel
   // How the threads share the contact loop, and the gather and integration (one split for both,
   // so a sphere's force is summed and integrated on the same core), each sized by their speeds.
