@@ -27,6 +27,7 @@ cases=(
   "effect_end_non_flatness|--set effects.end_non_flatness.random_um=1 --set test.max_strain=0.006"
   "effect_machine_compliance|--set effects.machine_compliance.stiffness_N_per_m=2e7 --set test.max_strain=0.006"
   "effect_bond_moments|--set effects.bond_moments.bending_stiffness_factor=0.5 --set test.max_strain=0.006"
+  "effect_rolling_resistance|--set effects.rolling_resistance.rolling_friction=0.3 --set test.max_strain=0.006"
 )
 mkdir -p "$work"
 [ -f "$work/packing/packing.csv" ] || "$old" pack "${small[@]}" --out "$work/packing" > /dev/null
@@ -46,13 +47,20 @@ PY
 status=0
 for c in "${cases[@]}"; do
   name=${c%%|*}; read -r -a extra <<< "${c#*|}"
+  skip=""
   for which in old new; do
     bin=$old; [ "$which" = new ] && bin=$new
     [ "$which" = old ] && [ -f "$work/old/$name/summary.json" ] && continue
     rm -rf "${work:?}/$which/$name"
-    "$bin" run "${small[@]}" --set specimen.file="$work/packing/packing.csv" "${extra[@]}" --out "$work/$which/$name" > /dev/null 2>&1 \
-      || { echo "$name: $which binary failed"; status=1; }
+    log="$work/$which.$name.log"
+    if ! "$bin" run "${small[@]}" --set specimen.file="$work/packing/packing.csv" "${extra[@]}" --out "$work/$which/$name" > "$log" 2>&1; then
+      # An effect newer than OLD: OLD refuses its key, and there is nothing to compare.
+      if [ "$which" = old ] && grep -q "unknown input key" "$log"; then skip=yes; break; fi
+      echo "$name: $which binary failed: $(tail -1 "$log")"
+      status=1
+    fi
   done
+  [ -n "$skip" ] && { echo "$name: skipped (OLD has no such key)"; continue; }
   same=yes
   for f in history.csv cracks.csv; do cmp -s "$work/old/$name/$f" "$work/new/$name/$f" || same="no ($f)"; done
   [ "$same" = yes ] && { cmp -s <(strip "$work/old/$name/summary.json") <(strip "$work/new/$name/summary.json") || same="no (summary.json)"; }

@@ -141,6 +141,32 @@ TEST(MacroProperties, CrackBurstBeforeThePeakStaysOutOfTheElasticWindow) {
   EXPECT_NEAR(m.platen.nu_average, nu, 1e-9);
 }
 
+TEST(MacroProperties, ABurstBelowTheWindowLeavesItToTheReloadingBranch) {
+  // Elastic at E to 20 MPa, a burst to 17 MPa, then reloading at 0.8 E to the peak of 100 MPa in
+  // strain steps of 2e-5, every other point's strain 2e-6 off (a gauge's jitter): the window 40-60%
+  // lies on the reloading branch, whose least-squares slope over its 21 points is 0.8 E within 1%,
+  // where two neighbouring points would read it 10% off (the 300-sphere specimen's gauge, stop 22:
+  // 184 GPa from two points against 80 over the window).
+  const double E = 60e9, nu = 0.2, E2 = 0.8 * E;
+  std::vector<StressStrainPoint> c = linear_curve(E, nu, 20e6, 1e-5);
+  const StressStrainPoint burst = c.back();
+  c.push_back({burst.axial_strain + 1e-5, 17e6, burst.lateral_strain + 1e-4, burst.axial_strain + 1e-5,
+               burst.lateral_strain + 1e-4});
+  const StressStrainPoint start = c.back();
+  for (int k = 1; k <= 2000; ++k) {
+    const double e = start.axial_strain + k * 2e-5, s = std::min(100e6, start.axial_stress + E2 * k * 2e-5);
+    const double jitter = (k % 2 == 0 ? 2e-6 : 0.0);
+    c.push_back({e + jitter, s, start.lateral_strain + nu * k * 2e-5, e + jitter, start.lateral_strain + nu * k * 2e-5});
+    if (s >= 100e6) break;
+  }
+  const MacroProperties m = macro_properties(c);
+  EXPECT_NEAR(m.peak_stress, 100e6, 1.0);
+  EXPECT_NEAR(m.platen.E_average / E2, 1.0, 0.01);
+  EXPECT_NEAR(m.gauge.E_average / E2, 1.0, 0.01);
+  EXPECT_NEAR(m.platen.E_tangent_50 / E2, 1.0, 0.02);
+  EXPECT_NEAR(m.platen.nu_average, nu, 0.01);
+}
+
 TEST(MacroProperties, LeastSquaresSlopeOfALine) {
   EXPECT_DOUBLE_EQ(least_squares_slope({0, 1, 2, 3}, {1, 3, 5, 7}), 2.0);
   EXPECT_DOUBLE_EQ(least_squares_slope({1, 1}, {0, 5}), 0.0);  // no spread in x

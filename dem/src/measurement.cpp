@@ -122,23 +122,37 @@ struct WindowFit {
 };
 
 // Least-squares lines over the points of the first rise whose stress lies in [lo, hi] of the peak.
-// The rise ends at hi, or at the first drop of more than 2% of the peak below the running maximum
+// A rise ends at hi, or at the first drop of more than 2% of the peak below its running maximum
 // (a crack burst before the peak), whose reloading branch would mix post-damage points into the
-// elastic moduli. Coarse sampling (fewer than two points inside): the two points around the
-// window's centre.
+// elastic moduli. A burst below the window (fewer than two of the rise's points inside it) leaves
+// the window to the reloading branch: the next rise, from the burst on, as the curve a laboratory
+// plots (the 300-sphere specimen bursts at 20% of its peak in some realizations, and the two points
+// of the fallback below then read its gauge E at 184 GPa against 80 over the window). Coarse
+// sampling (fewer than two points inside any rise): the two points around the window's centre.
 WindowFit fit_window(const std::vector<StressStrainPoint>& curve, std::size_t peak_index, double peak, StrainPair m,
                      double lo, double hi) {
   std::vector<double> ea, sa, el;
-  double running_max = 0.0;
-  for (std::size_t i = 0; i <= peak_index; ++i) {
-    const double f = curve[i].axial_stress / peak;
-    if (f > hi || curve[i].axial_stress < running_max - 0.02 * peak) break;
-    running_max = std::max(running_max, curve[i].axial_stress);
-    if (f >= lo) {
-      ea.push_back(curve[i].*m.axial);
-      sa.push_back(curve[i].axial_stress);
-      el.push_back(curve[i].*m.lateral);
+  for (std::size_t start = 0; start <= peak_index && ea.size() < 2;) {
+    ea.clear(); sa.clear(); el.clear();
+    double running_max = 0.0;
+    std::size_t i = start;
+    bool burst = false;
+    for (; i <= peak_index; ++i) {
+      const double f = curve[i].axial_stress / peak;
+      if (f > hi) break;
+      if (curve[i].axial_stress < running_max - 0.02 * peak) {
+        burst = true;
+        break;
+      }
+      running_max = std::max(running_max, curve[i].axial_stress);
+      if (f >= lo) {
+        ea.push_back(curve[i].*m.axial);
+        sa.push_back(curve[i].axial_stress);
+        el.push_back(curve[i].*m.lateral);
+      }
     }
+    if (!burst) break;               // the rise passed hi, or reached the peak
+    start = std::max(i, start + 1);  // the reloading branch starts at the burst's low point
   }
   if (ea.size() < 2) {
     ea.clear(); sa.clear(); el.clear();
