@@ -20,6 +20,7 @@ cases=(
   "bond_moments|--effect bond_moments=0.5"
   "load_cell_offset|--load-cell-offset-MPa 8"
   "confining_mislabelled|--confining-label-factor 1.2"
+  "rolling_resistance|--effect rolling_resistance=0.3"
 )
 echo "| case | planted | verdict | effect found | value | sd | error before -> after (%) | wall (s) |" > "$out/summary.md"
 echo "|---|---|---|---|---|---|---|---|" >> "$out/summary.md"

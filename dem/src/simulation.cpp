@@ -417,7 +417,8 @@ Energy Simulation::energy() const {
       if (c.bending_stiffness[k] > 0.0) e.bond_moment_spring += 0.5 * bending.squaredNorm() / c.bending_stiffness[k];
       if (c.twisting_stiffness[k] > 0.0) e.bond_moment_spring += 0.5 * twist * twist / c.twisting_stiffness[k];
     }
-    if (rolling_ && c.state[k] != BondState::bonded) e.rolling_spring += 0.5 * c.bond_moment[k].squaredNorm() / rolling_stiffness(k);
+    if (rolling_ && c.state[k] != BondState::bonded && rolling_stiffness(k) > 0.0)  // (K_s/K_n = 0: no spring)
+      e.rolling_spring += 0.5 * c.bond_moment[k].squaredNorm() / rolling_stiffness(k);
   }
   for (const Wall& w : walls_) {
     for (const std::int32_t i : w.candidates) {
