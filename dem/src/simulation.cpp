@@ -199,7 +199,10 @@ void Simulation::compute_contact_forces() {
         // A contact that enters the step unbonded rolls against its rolling spring (a bond that fails
         // in this step starts from the zero moment its failure leaves, at the next step).
         const bool rolls = rolling && c.state[k] != BondState::bonded;
-        if (rolls) advance_rolling_moment(c.bond_moment[k], c.normal[k], g.normal, wa, wb, dt, rolling_stiffness(k));
+        const double r_roll = rolls ? rolling_radius(s.radius[ia], s.radius[ib]) : 0.0;
+        if (rolls)
+          advance_rolling_moment(c.bond_moment[k], c.normal[k], g.normal, wa, wb, dt,
+                                 dem::rolling_stiffness(c.rolling_stiffness_factor, c.ks(k), r_roll));
         c.normal[k] = g.normal;
         double cn = 0.0, cs = 0.0;
         Vec3 v_rel = Vec3::Zero();
@@ -225,7 +228,7 @@ void Simulation::compute_contact_forces() {
                             tan_phi, kn, ks, c.tensile_force_limit[k],
                             c.bond_moment_springs ? c.bond_moment[k] : no_bond_moment},
             g, tan_phi_r, released, release, cn, cs, v_rel, rim);
-        if (rolls) slip_rolling_moment(c.bond_moment[k], mu_r * rolling_radius(s.radius[ia], s.radius[ib]) * f.normal_force);
+        if (rolls) slip_rolling_moment(c.bond_moment[k], mu_r * r_roll * f.normal_force);
         c.force_on_b[k] = f.force_on_b;
         c.moment_direction[k] = g.normal.cross(f.shear_force_on_a);
         c.distance[k] = g.distance;
@@ -417,8 +420,10 @@ Energy Simulation::energy() const {
       if (c.bending_stiffness[k] > 0.0) e.bond_moment_spring += 0.5 * bending.squaredNorm() / c.bending_stiffness[k];
       if (c.twisting_stiffness[k] > 0.0) e.bond_moment_spring += 0.5 * twist * twist / c.twisting_stiffness[k];
     }
-    if (rolling_ && c.state[k] != BondState::bonded && rolling_stiffness(k) > 0.0)  // (K_s/K_n = 0: no spring)
-      e.rolling_spring += 0.5 * c.bond_moment[k].squaredNorm() / rolling_stiffness(k);
+    if (rolling_ && c.state[k] != BondState::bonded) {
+      const double k_roll = rolling_stiffness(k);
+      if (k_roll > 0.0) e.rolling_spring += 0.5 * c.bond_moment[k].squaredNorm() / k_roll;  // (K_s/K_n = 0: no spring)
+    }
   }
   for (const Wall& w : walls_) {
     for (const std::int32_t i : w.candidates) {

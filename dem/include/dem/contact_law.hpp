@@ -231,6 +231,9 @@ DEM_HOT_INLINE BondRimLoad advance_bond_moment(Vec3& moment, const Vec3& n_old, 
 // R_A R_B / (R_A + R_B)), advanced as a bond's (advance_bond_moment, no twist), whose size slips at
 // mu_r R_r F_n, F_n the Eq. 1 force of this step (zero: the contact has opened, no moment).
 inline double rolling_radius(double ra, double rb) { return ra * rb / (ra + rb); }
+inline double rolling_stiffness(double factor, double ks, double rolling_radius) {
+  return factor * ks * rolling_radius * rolling_radius;
+}
 
 DEM_HOT_INLINE void advance_rolling_moment(Vec3& moment, const Vec3& n_old, const Vec3& n, const Vec3& wa,
                                            const Vec3& wb, double dt, double rolling_stiffness) {

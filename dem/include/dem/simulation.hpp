@@ -138,8 +138,8 @@ private:
   void find_bond_moments();  // sets bond_moments_ and rolling_ from the contacts' rotational springs
   // k_r = f_r K_s R_r^2 of contact k (effect rolling_resistance, contact_law.hpp).
   double rolling_stiffness(std::size_t k) const {
-    const double r = rolling_radius(particles_.radius[contacts_.a[k]], particles_.radius[contacts_.b[k]]);
-    return contacts_.rolling_stiffness_factor * contacts_.ks(k) * r * r;
+    return dem::rolling_stiffness(contacts_.rolling_stiffness_factor, contacts_.ks(k),
+                                  rolling_radius(particles_.radius[contacts_.a[k]], particles_.radius[contacts_.b[k]]));
   }
   void check_stability() const;
 
