@@ -81,10 +81,13 @@ TEST(Checkpoint, UniaxialResumedAfterDamageEqualsUninterrupted) {
 }
 
 // The rolling moments of broken contacts (effect rolling_resistance) are state the resume restores.
+// Killed at step 30000 (~115 bonds broken, the first at ~14000): inside the test in Release (over
+// 45000 steps) and in the Debug + sanitizer build, whose round-off gives another realization that
+// stops post-peak at step 39280 (a kill at 45000 fell outside it).
 TEST(Checkpoint, RollingResistanceResumedAfterDamageEqualsUninterrupted) {
   Parameters p = small_specimen();
   p.effects["rolling_resistance.rolling_friction"] = 0.3;
-  resume_equals_uninterrupted(p, 45000);
+  resume_equals_uninterrupted(p, 30000);
 }
 
 TEST(Checkpoint, IncrementalLoadingResumeEqualsUninterrupted) {
