@@ -52,7 +52,9 @@ TEST(Membrane, EachBoundarySphereCarriesItsEq6ForceRadiallyInward) {
     EXPECT_GT(rho + s.radius[i], 4e-3 - 4.0 * 0.7e-3);
   }
   for (std::size_t i = 0; i < s.size(); ++i)
-    if (!on[i]) EXPECT_EQ(s.force[i].norm(), 0.0) << "interior sphere " << i;
+    if (!on[i]) {
+      EXPECT_EQ(s.force[i].norm(), 0.0) << "interior sphere " << i;
+    }
   EXPECT_LT(std::abs(m->axial_torque()), 1e-12 * pressure * area * 4e-3);  // radial forces: no torque
   // Radial forces nearly balance over the whole surface; the rest is the packing's asymmetry.
   EXPECT_LT(m->net_force().norm(), 0.05 * m->force_magnitude_sum());

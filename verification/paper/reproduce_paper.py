@@ -15,6 +15,7 @@ instead of the paper's, its tables named after --name (default: the file's stem)
 are still made from the default specimen with seeds 1-5, so a set calibrated on seed 1 is tested
 on four packings it was not fitted to.
 --quick: 2 packings, confinements 0/10/30 MPa (a check that the pipeline works, ~10 min).
+--packings N: seeds 1..N (N >= 2) instead of 5 (or --quick's 2).
 Default: 5 packings, 0/4/10/15/20/30 MPa. --jobs N runs N tests at once (each with --threads 1
 unless --threads is given; default: the number of cores): the runs are independent, so the
 results do not depend on N. Only the Python standard library is used. Every run's summary.json
@@ -155,12 +156,15 @@ def main():
     ap.add_argument("--rockdem", default=rockdem_binary())
     ap.add_argument("--params", help="a rockdem input file with the micro parameters (default: the paper's)")
     ap.add_argument("--name", help="stem of the output tables with --params (default: the file's stem)")
+    ap.add_argument("--packings", type=int, default=0, help="packings (seeds 1..N; default 5, --quick 2)")
     a = ap.parse_args()
     if a.params and not os.path.isfile(a.params):
         sys.exit(f"reproduce_paper.py: --params {a.params}: no such file")
     micro = [os.path.abspath(a.params)] if a.params else MICRO
     set_name = (a.name or os.path.splitext(os.path.basename(a.params))[0]) if a.params else None
-    seeds = [1, 2] if a.quick else [1, 2, 3, 4, 5]
+    if a.packings < 0 or a.packings == 1:
+        sys.exit(f"reproduce_paper.py: --packings {a.packings}: at least 2 (the scatter needs two)")
+    seeds = list(range(1, (a.packings or (2 if a.quick else 5)) + 1))
     pressures = [10, 30] if a.quick else [4, 10, 15, 20, 30]
     n_threads = a.threads if a.threads > 0 else (1 if a.jobs > 1 else 0)
     threads = ["--threads", str(n_threads)] if n_threads > 0 else []
@@ -170,7 +174,7 @@ def main():
     t_start = time.time()
     tests = [("uniaxial", ["--set", "test.type=uniaxial"])]
     tests += [(f"triaxial_{p}", ["--set", "test.type=triaxial", "--set", f"test.confining_MPa={p}",
-                                 "--set", "test.max_strain=0.015"]) for p in pressures]
+                                 "--set", "test.max_strain=0.03"]) for p in pressures]
     tests += [("tension", ["--set", "test.type=tension", "--set", "test.max_strain=0.002"])]
 
     def run_dir(seed, name):
@@ -230,7 +234,7 @@ def main():
     envelope_mean = [(p, mean_sd([dict(s["envelope"])[p] for s in per_seed])) for p, _ in per_seed[0]["envelope"]]
 
     cmd = "verification/paper/reproduce_paper.py" + (" --quick" if a.quick else "") + \
-        (f" --params {os.path.relpath(a.params)}" if a.params else "")
+        (f" --params {os.path.relpath(a.params)}" if a.params else "") + (f" --packings {a.packings}" if a.packings else "")
     report = {"command": cmd, "seeds": seeds, "confining_MPa": [0] + pressures, "per_seed": per_seed,
               "mean_sd": summary, "envelope_mean_sd": envelope_mean, "paper": PAPER,
               "wall_s": time.time() - t_start}

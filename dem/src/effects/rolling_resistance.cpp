@@ -9,7 +9,7 @@
 // that slips at |M_r| = mu_r R_r F_n (advance_rolling_moment, slip_rolling_moment in
 // contact_law.hpp). Bonds are untouched (their moments are the bond_moments effect); a bond that
 // breaks starts to resist rolling from a zero moment, and a contact that opens loses its moment.
-// Measured (verification/effects/rolling_envelope_study.py): it does not steepen this model's
+// Measured (verification/envelope_sweep.py --tag rolling): it does not steepen this model's
 // envelope, whose peak is the tensile failure of bonds (Sec. 5: no bond fails in shear before the
 // peak at 0-30 MPa), so the broken contacts' resistance acts after the peak.
 #include "dem/effects.hpp"
