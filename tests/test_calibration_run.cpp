@@ -247,6 +247,43 @@ TEST(CalibrationRun, PhiZeroVariantSearchesTheOthersOnly) {
   EXPECT_NE(e[2].x[0], e[1].x[0]);
 }
 
+// The interaction range as a fourth strength parameter (the envelope slope's lever): the search
+// puts it inside its bounds, and E_c follows it so that the elastic probe's E at every evaluated
+// point is the base's (E is linear in E_c) while the bonds per sphere change with lambda (from
+// 1.3 to 1.4-1.5 they change E by more than 10%).
+TEST(CalibrationRun, InteractionRangeAsAStrengthParameterHoldsTheBaseE) {
+  StrengthCalibrationSettings s = small_calibration();
+  EXPECT_THROW(s.with_interaction_range(0.9, 1.4), dem::InputError);
+  EXPECT_THROW(s.with_interaction_range(1.5, 1.4), dem::InputError);
+  s.with_interaction_range(1.4, 1.5);  // away from the base 1.3: E_c must move
+  ASSERT_EQ(s.lower.size(), 4u);
+  s.start = "lhs";
+  s.budget = 1;
+  s.start_design = 1;
+  s.pressures = {0.0};  // one test an envelope: what is tested here is the parameters it runs with
+  s.measured_sigma_1 = {150e6};
+  const dem::Particles& packing = test_support::small_packing();
+  const fs::path dir = fresh_dir("rockdem_calibration_lambda");
+  History h(dir / "history.jsonl", s.as_json(), false);
+  const StrengthCalibrationOutcome r = calibrate_strength(s, packing, h, 2);
+  ASSERT_EQ(r.evaluations, 1);
+  const ElasticPoint base = elastic_sweep(packing, s.base, {{s.base.contact.E_c, s.base.contact.ks_kn}}, 2).front();
+  for (const Evaluation& e : h.evaluations()) {
+    ASSERT_EQ(e.x.size(), 4u);
+    EXPECT_GT(e.x[3], 1.4);
+    EXPECT_LT(e.x[3], 1.5);
+    const dem::Parameters p = strength_parameters(s.base, e.x, packing, 2);
+    EXPECT_EQ(p.contact.interaction_range, e.x[3]);
+    EXPECT_EQ(p.contact.tensile_strength, e.x[2]);
+    const ElasticPoint at = elastic_sweep(packing, p, {{p.contact.E_c, p.contact.ks_kn}}, 2).front();
+    // Within the probe's equilibrium (held to a force ratio, not exactly linear: 0.07% measured).
+    EXPECT_NEAR(at.E, base.E, 5e-3 * base.E) << "lambda " << e.x[3];
+    EXPECT_GT(std::abs(p.contact.E_c / s.base.contact.E_c - 1.0), 0.02) << "lambda " << e.x[3] << " left E_c alone";
+    EXPECT_NE(at.bond_coordination, base.bond_coordination);
+  }
+  EXPECT_THROW(with_strength(s.base, h.evaluations()[0].x), std::invalid_argument);  // lambda needs the packing
+}
+
 // The controls start on a target the model made at known (c, phi, T) = (120 MPa, 30 deg, 20 MPa),
 // started from the paper's (429 MPa, 68 deg, 34.2 MPa): T from the direct tension test lands
 // within 10% of the known T (tension is governed by T; measured 19.88 MPa), and the Newton steps

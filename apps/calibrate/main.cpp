@@ -54,6 +54,7 @@ std::string describe(const calibration::Point& x) {
   std::ostringstream os;
   os << std::setprecision(4) << "c " << x[0] * 1e-6 << " MPa, phi " << x[1] * 180.0 / M_PI << " deg, T " << x[2] * 1e-6
      << " MPa";
+  if (x.size() > 3) os << ", lambda " << x[3];
   return os.str();
 }
 
@@ -131,6 +132,11 @@ int run(int argc, char** argv, const MpiSession& mpi) {
                  "elastic stage: where K_s/K_n cannot reach the target nu, calibrate the interaction range lambda "
                  "within lo,hi (K_s/K_n held at contact.ks_kn; default: not calibrated)")
       ->delimiter(',')->expected(2);
+  std::vector<double> strength_lambda;
+  app.add_option("--strength-lambda", strength_lambda,
+                 "strength stage: the interaction range lambda as a fourth parameter within lo,hi (the lever of the "
+                 "envelope's slope), E_c following it so that the elastic probe's E stays the base's (default: fixed)")
+      ->delimiter(',')->expected(2);
   app.add_option("--budget", budget, "envelopes at most")->check(CLI::Range(1, 100000))->capture_default_str();
   app.add_option("--start-design", design, "space-filling envelopes before the first proposal")->check(CLI::Range(1, 1000))->capture_default_str();
   app.add_option("--optimizer", optimizer, "gp (batch Bayesian, on Eigen) or the NLopt baselines direct-l, crs2")
@@ -162,6 +168,11 @@ int run(int argc, char** argv, const MpiSession& mpi) {
     pair_of(c_range, "--c-MPa");
     pair_of(phi_range, "--phi-deg");
     pair_of(t_range, "--T-MPa");
+    if (!strength_lambda.empty()) {
+      pair_of(strength_lambda, "--strength-lambda");
+      if (!(strength_lambda[0] >= 1.0 && strength_lambda[1] <= 2.0))
+        throw dem::InputError("calibrate: --strength-lambda lo,hi needs 1 <= lo <= hi <= 2 (the interaction range's range)");
+    }
     calibration::InteractionRangeLever lever;
     if (!lambda_range.empty()) {
       if (!(lambda_range[0] >= 1.0 && lambda_range[0] < lambda_range[1] && lambda_range[1] <= 2.0))
@@ -318,6 +329,7 @@ int run(int argc, char** argv, const MpiSession& mpi) {
     }
     s.lower = {c_range[0] * 1e6, phi_range[0] * M_PI / 180.0, t_range[0] * 1e6};
     s.upper = {c_range[1] * 1e6, phi_range[1] * M_PI / 180.0, t_range[1] * 1e6};
+    if (!strength_lambda.empty()) s.with_interaction_range(strength_lambda[0], strength_lambda[1]);
     s.budget = budget;
     s.start_design = design;
     s.batch = batch;
@@ -374,11 +386,13 @@ int run(int argc, char** argv, const MpiSession& mpi) {
         calibration::calibrate_strength(s, packing, history, jobs, progress, ranks, replicate);
     if (!root) return r.converged ? 0 : 4;
     nlohmann::json points = calibration::to_json(r.best)["points"];
+    const dem::Parameters best = calibration::strength_parameters(base, r.best.x, packing, jobs);
     dem::write_json_file(dir / "result.json",
                          {{"target", data.name},
                           {"stage", "strength"},
                           {"best", {{"c_MPa", r.best.x[0] * 1e-6}, {"phi_deg", r.best.x[1] * 180.0 / M_PI},
-                                    {"T_MPa", r.best.x[2] * 1e-6}, {"objective_eq9", r.best.objective},
+                                    {"T_MPa", r.best.x[2] * 1e-6}, {"interaction_range", best.contact.interaction_range},
+                                    {"E_c_GPa", best.contact.E_c * 1e-9}, {"objective_eq9", r.best.objective},
                                     {"evaluation", r.best.index}, {"points", points}}},
                           {"evaluations", r.evaluations},
                           {"converged", r.converged},
@@ -403,7 +417,7 @@ int run(int argc, char** argv, const MpiSession& mpi) {
              << "On the packing " << s.packing_fingerprint << " (" << (dir / "packing.csv").string()
              << "): a packing is part of its calibration (Sec. 4.3); other seeds give the packing scatter.\n"
              << "Use: rockdem run THIS_FILE [--set specimen.file=PACKING] [--set test.type=...]";
-      calibration::write_parameter_set(dir / "calibrated.yaml", calibration::with_strength(base, r.best.x), header.str());
+      calibration::write_parameter_set(dir / "calibrated.yaml", best, header.str());
     }
     for (const std::string& b : calibration::parameters_on_bounds(s, r.best.x))
       std::cout << "warning: the best point has " << b << ": the target may be out of reach within the bounds\n";

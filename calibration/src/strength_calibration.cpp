@@ -1,5 +1,6 @@
 #include "calibration/strength_calibration.hpp"
 
+#include "calibration/deformability.hpp"
 #include "calibration/job_pool.hpp"
 #include "calibration/model_scatter.hpp"
 #include "dem/bonded_specimen.hpp"
@@ -26,7 +27,8 @@ nlohmann::json StrengthCalibrationSettings::as_json() const {
           {"measured_sigma_1_Pa", measured_sigma_1},
           {"lower", lower},
           {"upper", upper},
-          {"parameters", {"c_Pa", "phi_rad", "T_Pa"}},
+          {"parameters", lower.size() > 3 ? nlohmann::json::array({"c_Pa", "phi_rad", "T_Pa", "interaction_range"})
+                                          : nlohmann::json::array({"c_Pa", "phi_rad", "T_Pa"})},
           {"budget", budget},
           {"start_design", start_design},
           {"batch", batch},
@@ -62,12 +64,34 @@ Point FreeParameters::expand(const Point& free) const {
   return x;
 }
 
+void StrengthCalibrationSettings::with_interaction_range(double lo, double hi) {
+  if (!(lo >= 1.0 && lo <= hi && hi <= 2.0))
+    throw dem::InputError("calibrate: the interaction range's bounds need 1 <= lo <= hi <= 2");
+  lower.resize(3);
+  upper.resize(3);
+  lower.push_back(lo);
+  upper.push_back(hi);
+}
+
 dem::Parameters with_strength(const dem::Parameters& base, const Point& x) {
+  if (x.size() != 3) throw std::invalid_argument("with_strength: x is (c, phi, T); lambda needs strength_parameters");
   dem::Parameters p = base;
   p.contact.cohesion = x[0];
   p.contact.friction_angle = x[1];
   p.contact.tensile_strength = x[2];
   return p;
+}
+
+dem::Parameters strength_parameters(const dem::Parameters& base, const Point& x, const dem::Particles& packing, int jobs,
+                                    const JobRanks& ranks) {
+  dem::Parameters p = with_strength(base, Point(x.begin(), x.begin() + 3));
+  if (x.size() == 3 || x[3] == base.contact.interaction_range) return p;
+  dem::Parameters at_lambda = p;
+  at_lambda.contact.interaction_range = x[3];
+  const double E_base = elastic_sweep(packing, p, {{p.contact.E_c, p.contact.ks_kn}}, jobs, ranks).front().E;
+  const double E_lambda = elastic_sweep(packing, at_lambda, {{p.contact.E_c, p.contact.ks_kn}}, jobs, ranks).front().E;
+  at_lambda.contact.E_c = p.contact.E_c * E_base / E_lambda;
+  return at_lambda;
 }
 
 std::string packing_fingerprint(const dem::Particles& s) {
@@ -107,7 +131,7 @@ double evaluate(const StrengthCalibrationSettings& s, const dem::Particles& pack
   e.index = index;
   e.x = x;
   e.packing = packing_index;
-  e.points = computed_envelope(with_strength(s.base, e.x), packing, s.pressures, jobs, {}, ranks);
+  e.points = computed_envelope(strength_parameters(s.base, e.x, packing, jobs, ranks), packing, s.pressures, jobs, {}, ranks);
   std::vector<double> simulated;
   for (const EnvelopePoint& p : e.points) simulated.push_back(p.peak_sigma_1);
   e.objective = envelope_misfit(s.measured_sigma_1, simulated);
@@ -273,14 +297,16 @@ StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings&
   };
 
   if (s.start == "controls") {
-    Point x0 = clip({s.base.contact.cohesion, s.base.contact.friction_angle, s.base.contact.tensile_strength});
+    Point x0{s.base.contact.cohesion, s.base.contact.friction_angle, s.base.contact.tensile_strength};
+    if (s.lower.size() > 3) x0.push_back(s.base.contact.interaction_range);
+    x0 = clip(x0);
     if (std::isfinite(s.target_tensile) && free.is_free(2)) {
       // One test, run once (by the first rank; a resume reads it from the history).
       if (const nlohmann::json* known = history.record("tensile_at_base_Pa")) {
         r.tensile_at_base = known->get<double>();
       } else {
         r.tensile_at_base = run_jobs<double>(
-                                1, 1, ranks, [&](std::size_t) { return tensile_strength(with_strength(s.base, x0), packing, s.tensile_test); },
+                                1, 1, ranks, [&](std::size_t) { return tensile_strength(strength_parameters(s.base, x0, packing, 1), packing, s.tensile_test); },
                                 [](double v) { return nlohmann::json(v); }, [](const nlohmann::json& j) { return j.get<double>(); })
                                 .front();
         history.add_record("tensile_at_base_Pa", r.tensile_at_base);
@@ -367,7 +393,10 @@ StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings&
         if (!du.allFinite()) break;
         du(0) = std::clamp(du(0), -max_ln_c_step, max_ln_c_step);
         du(1) = std::clamp(du(1), -max_phi_step, max_phi_step);
-        const Point xn = clip({xa[0] * std::exp(du(0)), xa[1] + du(1), xa[2]});
+        Point xn = xa;
+        xn[0] = xa[0] * std::exp(du(0));
+        xn[1] = xa[1] + du(1);
+        xn = clip(xn);
         if (already_run(xn)) break;
         ids.push_back(next);
         eval(xn);

@@ -1,5 +1,8 @@
 // Section 4.2: the micro strength parameters X = [c, phi, T] that minimise Eq. 9 between the
-// target's envelope and the one the model computes on a packing, X in the box [U, V].
+// target's envelope and the one the model computes on a packing, X in the box [U, V]. A fourth
+// entry, the interaction range lambda, makes the packing's bond structure a strength parameter too
+// (the lever of the envelope's slope, which c, phi and T do not move once every bond fails in
+// tension); E_c then follows lambda so that E stays the base's (strength_parameters).
 // With optimizer "gp" (the default) evaluations come as a space-filling start design, then batches
 // the Gaussian-process optimiser proposes (calibration/gp_optimizer.hpp); with "direct-l" or
 // "crs2" they come one at a time from NLopt's DIRECT-L or CRS2-LM (the packaged baselines). Which X
@@ -27,7 +30,9 @@ struct StrengthCalibrationSettings {
   std::vector<double> pressures;        // Pa, the envelope's confinements
   std::vector<double> measured_sigma_1; // Pa, the target's peaks
   Point lower{20e6, 0.0, 5e6};          // c (Pa), phi (rad), T (Pa): the paper's box (Section 4.2)
-  Point upper{1000e6, 80.0 * M_PI / 180.0, 100e6};
+  Point upper{1000e6, 80.0 * M_PI / 180.0, 100e6};  // [, lambda (-)]: with_interaction_range()
+  // Appends lambda in [lo, hi] as the fourth parameter (lo = hi: fixed there).
+  void with_interaction_range(double lo, double hi);
   int budget = 40;                      // envelopes
   int start_design = 8;                 // space-filling points before the first proposal
   int batch = 2;                        // points proposed at once
@@ -81,8 +86,17 @@ struct FreeParameters {
   Point expand(const Point& free) const;
 };
 
-// The parameters of evaluation point x (c, phi, T) on top of the base set.
+// The parameters of evaluation point x (c, phi, T) on top of the base set; a fourth entry of x
+// (lambda) is refused here: it needs the packing (strength_parameters).
 dem::Parameters with_strength(const dem::Parameters& base, const Point& x);
+
+// The parameters of evaluation point x on `packing`: with_strength's, and where x carries lambda
+// the interaction range set to it with E_c scaled by E(base) / E(lambda), the elastic probe's E
+// (calibration/deformability.hpp, rigid platens) on this packing at the base's E_c: E is linear in
+// E_c (Sec. 4.1), so the probe's E at the result is the base's. A pure function of (base, x,
+// packing); `jobs` and `ranks` change only the time (the two probes are jobs).
+dem::Parameters strength_parameters(const dem::Parameters& base, const Point& x, const dem::Particles& packing, int jobs,
+                                    const JobRanks& ranks = {});
 
 // The controls start (Section 4.2's parameters each govern mainly one measure): T from the tensile
 // test, T_base * target / computed (a bond-tension failure scales with T); then c and phi by Newton
