@@ -7,8 +7,10 @@
 # lands near the target (every bond breaks in tension, Eq. 4, before the peak: the envelope scales
 # with T). Eq. 9 over the six LdB points 0.115 (verification/results/envelope_sweep_lambda1.5.md),
 # against 0.332 for the lambda-1.3 set (examples/ldb_calibrated_lambda1.3.yaml): 0.114 is the floor
-# of any straight envelope on these points, and this model's envelope is straight. The paper's own
-# set stays the default of rockdem.
+# of any straight envelope on these points, and this model's envelope is nearly straight. On today's
+# packings of seeds 1-3 (verification/results/ldb_calibrated.md): Eq. 9 0.102 / 0.111 / 0.084, q_u
+# 194 +- 3.7 MPa, envelope phi 57.8 deg and c 29.1 MPa (LdB 59, 30), platen E 68.9 GPa over 40-60%,
+# nu 0.22 there (0.26 out of reach). The paper's own set stays the default of rockdem.
 specimen:
   density_kg_m3: 2650.0
   diameter_mm: 16.0
