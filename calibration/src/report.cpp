@@ -19,8 +19,7 @@ const char* unit(int k) { return k == 1 ? "deg" : k == 3 ? "" : "MPa"; }
 std::vector<std::string> parameters_on_bounds(const StrengthCalibrationSettings& s, const Point& x) {
   std::vector<std::string> out;
   for (int k = 0; k < static_cast<int>(s.lower.size()); ++k) {
-    const double w = s.upper[k] - s.lower[k];
-    if (!(w > 0.0)) continue;  // fixed
+    const double w = s.upper[k] - s.lower[k];  // 0 for a fixed parameter: never reported
     std::ostringstream os;
     os << std::setprecision(4);
     if (x[k] - s.lower[k] < 0.01 * w) os << names[k] << " at its lower bound " << shown(k, s.lower[k]) << " " << unit(k);
@@ -69,9 +68,9 @@ void write_calibration_report(const std::filesystem::path& dir, const StrengthCa
      << s.start_design << ", batch " << s.batch << "), budget " << s.budget << " envelopes, tolerance " << s.tolerance
      << "; packing " << s.packing_fingerprint << ".\n\n"
      << "**Best (evaluation " << best.index + 1 << "): c " << shown(0, best.x[0]) << " MPa, phi " << shown(1, best.x[1])
-     << " deg, T " << shown(2, best.x[2]) << " MPa"
-     << (best.x.size() > 3 ? ", lambda " + std::to_string(best.x[3]) + " (E_c following it, E held at the base's)" : std::string())
-     << ", Eq. 9 = " << best.objective << "** ("
+     << " deg, T " << shown(2, best.x[2]) << " MPa";
+  if (best.x.size() > 3) md << ", lambda " << shown(3, best.x[3]) << " (E_c following it, E held at the base's)";
+  md << ", Eq. 9 = " << best.objective << "** ("
      << (r.converged ? "within" : "not within") << " the tolerance) after " << r.evaluations
      << " envelopes (the paper: 95 with SNOBFIT); the envelopes took " << evaluations_wall_s / 60.0
      << " min of wall time in all with " << jobs << " jobs (this invocation: " << wall_s / 60.0
