@@ -284,6 +284,37 @@ TEST(CalibrationRun, InteractionRangeAsAStrengthParameterHoldsTheBaseE) {
   EXPECT_THROW(with_strength(s.base, h.evaluations()[0].x), std::invalid_argument);  // lambda needs the packing
 }
 
+// The input start: the input's own point (clipped into the box) is the first envelope, the
+// space-filling design follows it; an unknown start is refused before anything runs.
+TEST(CalibrationRun, InputStartRunsTheInputsPointFirst) {
+  StrengthCalibrationSettings s = small_calibration();
+  s.start = "given";
+  const dem::Particles& packing = test_support::small_packing();
+  const fs::path dir = fresh_dir("rockdem_calibration_input_start");
+  {
+    History h(dir / "history.jsonl", s.as_json(), false);
+    EXPECT_THROW(calibrate_strength(s, packing, h, 2), dem::InputError);
+    EXPECT_TRUE(h.evaluations().empty());
+  }
+  s.start = "input";
+  s.budget = 2;
+  s.base.contact.cohesion = 150e6;
+  s.base.contact.friction_angle = 35.0 * M_PI / 180.0;
+  s.base.contact.tensile_strength = 150e6;  // above the box's 100 MPa: clipped into it
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  History h(dir / "history.jsonl", s.as_json(), false);
+  const StrengthCalibrationOutcome r = calibrate_strength(s, packing, h, 2);
+  ASSERT_EQ(r.evaluations, 2);
+  const Point& first = h.evaluations()[0].x;
+  ASSERT_EQ(first.size(), 3u);
+  EXPECT_EQ(first[0], 150e6);
+  EXPECT_EQ(first[1], 35.0 * M_PI / 180.0);
+  EXPECT_LT(first[2], s.upper[2]);
+  EXPECT_GT(first[2], s.upper[2] - 2e-3 * (s.upper[2] - s.lower[2]));
+  EXPECT_NE(h.evaluations()[1].x, first);  // the space-filling design's point
+}
+
 // The controls start on a target the model made at known (c, phi, T) = (120 MPa, 30 deg, 20 MPa),
 // started from the paper's (429 MPa, 68 deg, 34.2 MPa): T from the direct tension test lands
 // within 10% of the known T (tension is governed by T; measured 19.88 MPa), and the Newton steps

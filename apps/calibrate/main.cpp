@@ -1,6 +1,6 @@
 // calibrate: the micro parameters that make the model reproduce a measured rock (Section 4).
 //   calibrate --target DATASET --out DIR [--stage elastic|strength|all] [--budget N] [--batch Q] [--jobs J]
-//             [--optimizer gp|direct-l|crs2] [--start controls|lhs] [--noise-packings R] [--resume]
+//             [--optimizer gp|direct-l|crs2] [--start controls|input|lhs] [--noise-packings R] [--resume]
 //             [--quick] [--set key=value]... [--packing FILE]
 // Deformability (Section 4.1, --stage elastic or all): E_c and K_s/K_n for the target's E and nu
 // (its laboratory: map, or --E-GPa/--nu) by the Liao sweep and fit (calibration/deformability.hpp),
@@ -120,8 +120,9 @@ int run(int argc, char** argv, const MpiSession& mpi) {
   int noise_packings = 3;
   double E_GPa = NAN, nu_target = NAN;
   app.add_option("--start", start, "controls (T from the tensile test, c and phi by Newton steps on the envelope's "
-                                   "intercept and slope) or lhs (space-filling only)")
-      ->check(CLI::IsMember({"controls", "lhs"}))->capture_default_str();
+                                   "intercept and slope), input (the input's c, phi, T [, lambda] as the first envelope, "
+                                   "then space-filling) or lhs (space-filling only)")
+      ->check(CLI::IsMember({"controls", "input", "lhs"}))->capture_default_str();
   app.add_option("--noise-packings", noise_packings, "packings the objective's scatter is measured over at the start's "
                                                      "best point (1: not measured)")
       ->check(CLI::Range(1, 20))->capture_default_str();

@@ -86,6 +86,7 @@ void write_calibration_report(const std::filesystem::path& dir, const StrengthCa
            << " MPa against the target's " << s.target_tensile * 1e-6 << " MPa";
       md << ")";
     }
+    if (s.start == "input") md << " (the input's c, phi, T" << (s.lower.size() > 3 ? ", lambda" : "") << " first, then the space-filling design)";
     md << ".";
     if (!r.noise_objectives.empty()) {
       md << " Packing scatter at the start's best point over " << r.noise_objectives.size()

@@ -248,8 +248,8 @@ StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings&
                                               const std::function<void(const Evaluation&, const Evaluation&)>& progress,
                                               const JobRanks& ranks, const std::function<dem::Particles(int)>& replicate) {
   check_budget(s.budget, s.start_design, s.optimizer);
-  if (s.start != "controls" && s.start != "lhs")
-    throw dem::InputError("calibrate: --start " + s.start + ": valid controls | lhs");
+  if (s.start != "controls" && s.start != "input" && s.start != "lhs")
+    throw dem::InputError("calibrate: --start " + s.start + ": valid controls | input | lhs");
   if (s.noise_packings > 1 && !replicate)
     throw std::invalid_argument("calibrate_strength: noise_packings > 1 needs a replicate packing maker");
   const FreeParameters free(s);
@@ -296,10 +296,15 @@ StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings&
     return x;
   };
 
-  if (s.start == "controls") {
+  // The input's own point, inside the box.
+  auto input_point = [&] {
     Point x0{s.base.contact.cohesion, s.base.contact.friction_angle, s.base.contact.tensile_strength};
     if (s.lower.size() > 3) x0.push_back(s.base.contact.interaction_range);
-    x0 = clip(x0);
+    return clip(x0);
+  };
+  if (s.start == "input" && !done()) eval(input_point());
+  if (s.start == "controls") {
+    Point x0 = input_point();
     if (std::isfinite(s.target_tensile) && free.is_free(2)) {
       // One test, run once (by the first rank; a resume reads it from the history).
       if (const nlohmann::json* known = history.record("tensile_at_base_Pa")) {

@@ -38,8 +38,10 @@ struct StrengthCalibrationSettings {
   int batch = 2;                        // points proposed at once
   double tolerance = 0.05;              // Eq. 9 value that ends the search
   std::string optimizer = "gp";         // gp | direct-l | crs2
-  // How the GP's search starts: "controls" (each parameter from what it mainly controls, below) or
-  // "lhs" (the space-filling design alone).
+  // How the GP's search starts: "controls" (each parameter from what it mainly controls, below),
+  // "input" (the input's own c, phi, T [, lambda] as the first envelope, e.g. a set calibrated on a
+  // neighbouring packing or found by a sweep, then the space-filling design) or "lhs" (the
+  // space-filling design alone).
   std::string start = "controls";
   // The target's tensile strength (Pa; NaN: none) and the test that measures it (tension or
   // brazilian): with the controls start T is scaled by it.
