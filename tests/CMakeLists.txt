@@ -128,6 +128,17 @@ add_test(NAME cli_calibrate_missing_dataset COMMAND ${calibrate_exe} --target ${
 set_tests_properties(cli_calibrate_missing_dataset PROPERTIES PASS_REGULAR_EXPRESSION "^calibrate: dataset: '.*no_such_dataset' does not exist\n$")
 add_test(NAME cli_calibrate_reversed_bounds COMMAND ${calibrate_exe} --target ${PROJECT_SOURCE_DIR}/data/ldb_granite_martin1997 --c-MPa 500,100 --out ${CMAKE_CURRENT_BINARY_DIR}/calibrate_bad)
 set_tests_properties(cli_calibrate_reversed_bounds PROPERTIES PASS_REGULAR_EXPRESSION "--c-MPa needs two numbers lo,hi with lo <= hi")
+# An --input file is read for the base parameters (a key it does not know is refused by name).
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/input_unknown_key.yaml "contact:\n  interaction_range: 1.5\n  cohesion_kPa: 3\n")
+add_test(NAME cli_calibrate_input_unknown_key COMMAND ${calibrate_exe} --target ${PROJECT_SOURCE_DIR}/data/ldb_granite_martin1997
+         --input ${CMAKE_CURRENT_BINARY_DIR}/input_unknown_key.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/calibrate_bad)
+set_tests_properties(cli_calibrate_input_unknown_key PROPERTIES PASS_REGULAR_EXPRESSION "^calibrate: unknown input key 'contact.cohesion_kPa'")
+add_test(NAME cli_verify_measured_input_unknown_key COMMAND ${verify_exe} --suite measured --data ${PROJECT_SOURCE_DIR}/data/ldb_granite_martin1997
+         --input ${CMAKE_CURRENT_BINARY_DIR}/input_unknown_key.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/vm_bad)
+set_tests_properties(cli_verify_measured_input_unknown_key PROPERTIES PASS_REGULAR_EXPRESSION "^verify: unknown input key 'contact.cohesion_kPa'")
+add_test(NAME cli_verify_elastic_refuses_input COMMAND ${verify_exe} --suite elastic --input ${PROJECT_SOURCE_DIR}/examples/ldb_calibrated.yaml
+         --out ${CMAKE_CURRENT_BINARY_DIR}/ve_bad)
+set_tests_properties(cli_verify_elastic_refuses_input PROPERTIES PASS_REGULAR_EXPRESSION "^verify: --data, --input and --resume belong to --suite measured")
 add_test(NAME cli_calibrate_budget_below_design COMMAND ${calibrate_exe} --target ${PROJECT_SOURCE_DIR}/data/ldb_granite_martin1997 --quick --budget 3 --out ${CMAKE_CURRENT_BINARY_DIR}/calibrate_small_budget)
 set_tests_properties(cli_calibrate_budget_below_design PROPERTIES PASS_REGULAR_EXPRESSION "--budget 3 is below the start design of 8")
 

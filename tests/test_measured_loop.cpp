@@ -506,3 +506,24 @@ TEST(DatasetFormat, WrittenDatasetReadsBackToItsPrecision) {
   EXPECT_NEAR(r.tests[0].lateral_strain[2], 6e-4, 1e-15);
   EXPECT_NEAR(r.tests[1].peak_sigma_1, 10e6 + 123.456789e6, 1.0);
 }
+
+// The loop's base starts from an input file (e.g. the calibrated LdB set with its interaction
+// range), then the overrides; --quick's small specimen and the 3% strain cap still apply.
+TEST(MeasuredLoop, BaseStartsFromTheInputFileThenTheOverrides) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "rockdem_loop_input";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path yaml = dir / "set.yaml";
+  {
+    std::ofstream f(yaml);
+    f << "contact:\n  interaction_range: 1.5\n  tensile_MPa: 42.1\n  cohesion_MPa: 416\n";
+  }
+  const LoopSettings s = loop_settings(true, {"contact.cohesion_MPa=200"}, 2, yaml.string());
+  EXPECT_EQ(s.base.contact.interaction_range, 1.5);
+  EXPECT_NEAR(s.base.contact.tensile_strength, 42.1e6, 1.0);
+  EXPECT_NEAR(s.base.contact.cohesion, 200e6, 1.0);  // the override wins
+  EXPECT_EQ(s.base.specimen.particles, 300);          // --quick's specimen
+  EXPECT_EQ(s.base.test.max_strain, 0.03);
+  const LoopSettings paper = loop_settings(true, {}, 2);
+  EXPECT_EQ(paper.base.contact.interaction_range, 1.3);
+  EXPECT_THROW(loop_settings(true, {}, 2, (dir / "absent.yaml").string()), dem::InputError);
+}

@@ -1,12 +1,13 @@
 // calibrate: the micro parameters that make the model reproduce a measured rock (Section 4).
 //   calibrate --target DATASET --out DIR [--stage elastic|strength|all] [--budget N] [--batch Q] [--jobs J]
 //             [--optimizer gp|direct-l|crs2] [--start controls|input|lhs] [--noise-packings R] [--resume]
-//             [--quick] [--set key=value]... [--packing FILE]
+//             [--quick] [--input YAML] [--set key=value]... [--packing FILE]
 // Deformability (Section 4.1, --stage elastic or all): E_c and K_s/K_n for the target's E and nu
 // (its laboratory: map, or --E-GPa/--nu) by the Liao sweep and fit (calibration/deformability.hpp),
 // written to DIR/elastic.json; with all, the strength stage runs with them.
 // Strength (Section 4.2): c, phi and T minimising Eq. 9 over the target's envelope (its tests with
-// use: envelope), the other parameters from the input (defaults: the paper's). Every evaluation is
+// use: envelope), the other parameters from the input (--input, e.g. examples/ldb_calibrated.yaml,
+// then --set; defaults: the paper's). Every evaluation is
 // appended to DIR/history.jsonl as it finishes; --resume continues a killed calibration without
 // running a finished evaluation again. DIR/result.json holds the best point. Under
 // `mpirun -n K calibrate ...` an envelope's tests are spread over the K ranks (each with --jobs
@@ -106,7 +107,7 @@ int run(int argc, char** argv, const MpiSession& mpi) {
   std::ostream& say = root ? std::cerr : quiet;  // only rank 0 speaks
   CLI::App app{"calibrate: micro strength parameters (c, phi, T) of the bonded-sphere model from a measured "
                "failure envelope (Wang & Tonon 2009, Section 4.2, Eq. 9)"};
-  std::string target, out = "calibration-out", stage = "strength", packing_file, optimizer = "gp";
+  std::string target, out = "calibration-out", stage = "strength", packing_file, optimizer = "gp", input_file;
   std::vector<std::string> overrides;
   int budget = 40, batch = 2, jobs = 0, design = 8;
   bool resume = false, quick = false;
@@ -148,6 +149,9 @@ int run(int argc, char** argv, const MpiSession& mpi) {
   app.add_option("--c-MPa", c_range, "bounds of the cohesion c: lo,hi (lo = hi fixes it)")->delimiter(',')->expected(2);
   app.add_option("--phi-deg", phi_range, "bounds of the friction angle phi: lo,hi (0,0: the paper's phi = 0 variant)")->delimiter(',')->expected(2);
   app.add_option("--T-MPa", t_range, "bounds of the tensile strength T: lo,hi (lo = hi fixes it)")->delimiter(',')->expected(2);
+  app.add_option("--input", input_file, "a rockdem input (YAML) whose parameters the calibration starts from; --set "
+                                        "overrides it (default: the paper's parameters)")
+      ->check(CLI::ExistingFile);
   app.add_option("--set", overrides, "an input key for every test: section.key=value (repeatable)");
   app.add_option("--packing", packing_file, "the packing CSV to calibrate on (default: made from the input)")->check(CLI::ExistingFile);
   std::string make_target;
@@ -199,12 +203,14 @@ int run(int argc, char** argv, const MpiSession& mpi) {
     auto given = [&](const std::string& key) {
       return std::any_of(overrides.begin(), overrides.end(), [&](const std::string& o) { return o.rfind(key + "=", 0) == 0; });
     };
-    if (!given("test.max_strain")) overrides.insert(overrides.begin(), "test.max_strain=0.03");
+    const bool input_sets_max_strain =
+        !input_file.empty() && dem::read_parameters(input_file).test.max_strain != dem::Parameters{}.test.max_strain;
+    if (!given("test.max_strain") && !input_sets_max_strain) overrides.insert(overrides.begin(), "test.max_strain=0.03");
     if (quick) {
       const std::vector<std::string> q = calibration::quick_specimen_overrides();
       overrides.insert(overrides.begin(), q.begin(), q.end());
     }
-    dem::Parameters base = dem::read_parameters("", overrides);
+    dem::Parameters base = dem::read_parameters(input_file, overrides);
     const fs::path dir(out);
     fs::create_directories(dir);
     dem::Particles packing;

@@ -5,9 +5,11 @@
 // fails (2 on bad input). --set overrides apply to every case that uses the key; the references
 // follow (e.g. --set contact.ks_kn=0.3 re-runs the suite at another stiffness ratio).
 // Groups: verify::case_groups() (suite.hpp), also listed by --help.
-//   verify --suite measured --data DATASET --out DIR [--quick] [--resume] [--jobs J] [--set key=value]...
+//   verify --suite measured --data DATASET --out DIR [--quick] [--resume] [--jobs J] [--input YAML]
+//          [--set key=value]...
 // runs the measured-data loop (calibration/measured_loop.hpp) on a dataset (data/README.md): fit,
-// residual, trace, add; every model run goes to DIR/history.jsonl as it finishes (--resume
+// residual, trace, add, from the input's parameters (--input, e.g. examples/ldb_calibrated.yaml;
+// default: the paper's); every model run goes to DIR/history.jsonl as it finishes (--resume
 // continues a killed loop), the report to DIR/report.{json,md,html}. Exit 0 whatever the verdict
 // (explained, unexplained or nothing added: each is a result), 2 on bad input.
 #include "report.hpp"
@@ -34,12 +36,12 @@
 namespace {
 
 int run_measured(const std::string& data_dir, const std::string& out, bool quick, bool resume, int jobs,
-                 const std::vector<std::string>& overrides) {
+                 const std::vector<std::string>& overrides, const std::string& input_file) {
   namespace fs = std::filesystem;
   if (data_dir.empty()) throw dem::InputError("--suite measured needs --data DATASET");
   const calibration::Dataset data = calibration::read_dataset(data_dir);
   const calibration::LoopSettings s = calibration::loop_settings(
-      quick, overrides, calibration::jobs_or_cores(jobs));
+      quick, overrides, calibration::jobs_or_cores(jobs), input_file);
   const dem::Particles packing = dem::make_specimen(s.base);
   fs::create_directories(out);
   calibration::History history(fs::path(out) / "history.jsonl",
@@ -71,10 +73,13 @@ int main(int argc, char** argv) {
   int threads = 0;
   app.add_option("--suite", suite_name, "suite to run: elastic (the verification cases) or measured (the measured-data loop)")
       ->check(CLI::IsMember({"elastic", "measured"}));
-  std::string data_dir;
+  std::string data_dir, input_file;
   bool resume = false;
   int jobs = 0;
   app.add_option("--data", data_dir, "measured: the dataset directory (data/<name>) or its dataset.yaml");
+  app.add_option("--input", input_file, "measured: a rockdem input (YAML) the base model starts from, e.g. "
+                                        "examples/ldb_calibrated.yaml (default: the paper's parameters)")
+      ->check(CLI::ExistingFile);
   app.add_flag("--resume", resume, "measured: continue the loop in --out from its history.jsonl");
   app.add_option("--jobs", jobs, "measured: tests at once (default: the number of cores)")->check(CLI::Range(1, 1024));
   app.add_flag("--quick", quick, "lower fidelity: 2 seeds, a cross instead of the full Liao grid, no size study (CI)");
@@ -84,8 +89,10 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "threads (default: all cores)")->check(CLI::Range(1, 1024));
   CLI11_PARSE(app, argc, argv);
   try {
-    if (suite_name == "measured") return run_measured(data_dir, out, quick, resume, jobs, overrides);
-    if (!data_dir.empty() || resume) throw dem::InputError("--data and --resume belong to --suite measured");
+    if (suite_name == "measured") return run_measured(data_dir, out, quick, resume, jobs, overrides, input_file);
+    if (!data_dir.empty() || resume || !input_file.empty())
+      throw dem::InputError("--data, --input and --resume belong to --suite measured (the elastic suite's references "
+                            "follow --set)");
     verify::Context ctx;
     ctx.p = dem::read_parameters("", overrides);
     ctx.quick = quick;

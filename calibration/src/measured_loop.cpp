@@ -41,10 +41,11 @@ std::vector<std::string> loop_overrides(bool quick, const std::vector<std::strin
   return all;
 }
 
-LoopSettings loop_settings(bool quick, const std::vector<std::string>& overrides, int jobs) {
+LoopSettings loop_settings(bool quick, const std::vector<std::string>& overrides, int jobs,
+                           const std::string& input_file) {
   LoopSettings s;
   const std::vector<std::string> all = loop_overrides(quick, overrides);
-  s.base = dem::read_parameters("", all);
+  s.base = dem::read_parameters(input_file, all);
   s.jobs = jobs;
   if (quick) {
     s.fit_evaluations = 4;

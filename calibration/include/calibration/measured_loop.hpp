@@ -78,9 +78,12 @@ struct LoopSettings {
 // the tests to 3% axial strain (to the peak at every confinement, as calibrate runs them) and, with
 // `quick`, the 300-sphere specimen (calibration/parameter_set.hpp).
 std::vector<std::string> loop_overrides(bool quick, const std::vector<std::string>& overrides);
-// The loop's settings for `verify --suite measured [--quick]`: --quick tries 4 values per candidate
+// The loop's settings for `verify --suite measured [--quick] [--input YAML]`: the base starts from
+// the input file's parameters (e.g. the calibrated examples/ldb_calibrated.yaml, with its
+// interaction range; "": the paper's), then the overrides; --quick tries 4 values per candidate
 // and stops at the first sufficient one.
-LoopSettings loop_settings(bool quick, const std::vector<std::string>& overrides, int jobs);
+LoopSettings loop_settings(bool quick, const std::vector<std::string>& overrides, int jobs,
+                           const std::string& input_file = "");
 
 // One model run: an envelope at the dataset's confinements and what it scores against the data.
 struct LoopRun {
