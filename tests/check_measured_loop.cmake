@@ -49,6 +49,15 @@ foreach(f report.json report.md report.html history.jsonl)
     message(FATAL_ERROR "the loop wrote no ${f}")
   endif()
 endforeach()
+# The laboratory nu (the dataset's: the model's own unconfined gauge nu) is reported beside the
+# base's, and on a dataset the base made they agree to the digits printed.
+file(READ ${OUT}/loop/report.md report)
+if(NOT report MATCHES "Laboratory nu ([0-9.e-]+) against the unconfined test's gauge nu [^:]*: base ([0-9.e-]+)")
+  message(FATAL_ERROR "report.md does not report the laboratory nu against the base's")
+endif()
+if(NOT CMAKE_MATCH_1 STREQUAL CMAKE_MATCH_2)
+  message(FATAL_ERROR "laboratory nu ${CMAKE_MATCH_1} against the base's ${CMAKE_MATCH_2} on a dataset the base made")
+endif()
 # A second start on the same --out without --resume is refused (the history is never overwritten).
 execute_process(COMMAND ${VERIFY} --suite measured --quick --data ${OUT}/plain --out ${OUT}/loop
                 RESULT_VARIABLE rc ERROR_VARIABLE err)

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 namespace calibration {
@@ -43,12 +44,22 @@ json residual_json(const CurveResidual& r) {
   return j;
 }
 
+// The unconfined test's gauge nu (ISRM average over 40-60% of the peak), when the run has an
+// unconfined test and its gauges read an elastic constant.
+std::optional<double> unconfined_gauge_nu(const LoopRun& r) {
+  if (r.points.empty() || r.points.front().confining_pressure != 0.0) return std::nullopt;
+  const double nu = r.points.front().nu_gauge;
+  if (!(nu > -1.0 && nu < 0.5)) return std::nullopt;
+  return nu;
+}
+
 json run_json(const LoopRun& r) {
   json res = json::array();
   for (const CurveResidual& c : r.residual) res.push_back(residual_json(c));
   return {{"stage", r.stage}, {"label", r.label}, {"chi2_all", r.all.value}, {"segments_all", r.all.segments},
           {"chi2_fit_tests", r.fit.value}, {"chi2_held_out_tests", r.held_out.value}, {"residual", res},
-          {"lab_modulus_z", std::isfinite(r.lab_modulus_z) ? json(r.lab_modulus_z) : json()}, {"wall_s", r.wall_s}};
+          {"lab_modulus_z", std::isfinite(r.lab_modulus_z) ? json(r.lab_modulus_z) : json()},
+          {"unconfined_gauge_nu", unconfined_gauge_nu(r) ? json(*unconfined_gauge_nu(r)) : json()}, {"wall_s", r.wall_s}};
 }
 
 std::string f4(double v) {
@@ -232,6 +243,15 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
   if (o.verdict == "explained" && best) md << ", after " << f4(rms_percent(best->run)) << "% (" << o.effect << ")";
   else if (best) md << "; best candidate " << best->effect << " " << f4(rms_percent(best->run)) << "% (not attributed)";
   md << "\n";
+  // Poisson's ratio is a measured quantity the curves do not carry (no lateral strain): reported
+  // beside the error, not scored (the model's scatter of the gauge nu is not measured yet).
+  if (std::isfinite(data.laboratory.nu) && unconfined_gauge_nu(o.base)) {
+    md << "\nLaboratory nu " << f4(data.laboratory.nu) << " against the unconfined test's gauge nu (40-60% of the peak): base "
+       << f4(*unconfined_gauge_nu(o.base));
+    for (const CandidateFit& f : o.fits)
+      if (unconfined_gauge_nu(f.run)) md << "; " << f.effect << " at " << f4(f.value) << ": " << f4(*unconfined_gauge_nu(f.run));
+    md << " (reported, not scored).\n";
+  }
 
   // Plots: each test's curves before and after over the data, and the residual before and after.
   std::vector<std::string> svgs;
