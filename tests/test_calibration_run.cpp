@@ -284,6 +284,56 @@ TEST(CalibrationRun, InteractionRangeAsAStrengthParameterHoldsTheBaseE) {
   EXPECT_THROW(with_strength(s.base, h.evaluations()[0].x), std::invalid_argument);  // lambda needs the packing
 }
 
+// Replicates: every evaluation runs the envelope on the calibration's packing and on replicate
+// packings, and Eq. 9 scores the mean peaks; the history gives them back on a resume; beside
+// noise_packings > 1 they are refused before anything runs.
+TEST(CalibrationRun, ReplicatesScoreTheMeanEnvelopeOverPackings) {
+  StrengthCalibrationSettings s = small_calibration();
+  s.start = "lhs";
+  s.budget = 1;
+  s.start_design = 1;
+  s.pressures = {0.0};
+  s.measured_sigma_1 = {150e6};
+  s.replicates = 2;
+  s.noise_packings = 2;
+  const dem::Particles replica = replicate_packing(s.base, 1);  // made once: packing is the slow part
+  auto replicate = [&](int k) {
+    EXPECT_EQ(k, 1);
+    return replica;
+  };
+  const dem::Particles& packing = test_support::small_packing();
+  const fs::path dir = fresh_dir("rockdem_calibration_replicates");
+  {
+    History h(dir / "history.jsonl", s.as_json(), false);
+    EXPECT_THROW(calibrate_strength(s, packing, h, 2, {}, {}, replicate), dem::InputError);
+    EXPECT_TRUE(h.evaluations().empty());
+  }
+  s.noise_packings = 1;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Evaluation e;
+  {
+    History h(dir / "history.jsonl", s.as_json(), false);
+    const StrengthCalibrationOutcome r = calibrate_strength(s, packing, h, 2, {}, {}, replicate);
+    ASSERT_EQ(r.evaluations, 1);
+    e = h.evaluations()[0];
+  }
+  ASSERT_EQ(e.points.size(), 1u);
+  ASSERT_EQ(e.replicate_points.size(), 1u);
+  ASSERT_EQ(e.replicate_points[0].size(), 1u);
+  const double a = e.points[0].peak_sigma_1, b = e.replicate_points[0][0].peak_sigma_1;
+  EXPECT_NE(a, b);  // another packing, another peak
+  EXPECT_DOUBLE_EQ(mean_envelope(e)[0].peak_sigma_1, 0.5 * (a + b));
+  EXPECT_DOUBLE_EQ(e.objective, envelope_misfit(s.measured_sigma_1, {0.5 * (a + b)}));
+  // The replicate's envelope is the one computed_envelope gives on replicate packing 1.
+  const dem::Parameters p = with_strength(s.base, e.x);
+  EXPECT_EQ(computed_envelope(p, replica, s.pressures, 2).front().peak_sigma_1, b);
+  History back(dir / "history.jsonl", s.as_json(), true);
+  ASSERT_EQ(back.evaluations().size(), 1u);
+  ASSERT_EQ(back.evaluations()[0].replicate_points.size(), 1u);
+  EXPECT_EQ(back.evaluations()[0].replicate_points[0][0].peak_sigma_1, b);
+}
+
 // The input start: the input's own point (clipped into the box) is the first envelope, the
 // space-filling design follows it; an unknown start is refused before anything runs.
 TEST(CalibrationRun, InputStartRunsTheInputsPointFirst) {

@@ -124,6 +124,10 @@ int run(int argc, char** argv, const MpiSession& mpi) {
                                    "intercept and slope), input (the input's c, phi, T [, lambda] as the first envelope, "
                                    "then space-filling) or lhs (space-filling only)")
       ->check(CLI::IsMember({"controls", "input", "lhs"}))->capture_default_str();
+  int replicates = 1;
+  app.add_option("--replicates", replicates, "packings every evaluation runs the envelope on: Eq. 9 of their mean peaks "
+                                             "(the packing noise / sqrt(R); R > 1 sets --noise-packings 1)")
+      ->check(CLI::Range(1, 20))->capture_default_str();
   app.add_option("--noise-packings", noise_packings, "packings the objective's scatter is measured over at the start's "
                                                      "best point (1: not measured)")
       ->check(CLI::Range(1, 20))->capture_default_str();
@@ -343,7 +347,11 @@ int run(int argc, char** argv, const MpiSession& mpi) {
     s.tolerance = tolerance;
     s.optimizer = optimizer;
     s.start = start;
+    // The replicates measure the scatter themselves (--noise-packings is refused beside them only
+    // when given).
+    if (replicates > 1 && app.count("--noise-packings") == 0) noise_packings = 1;
     s.noise_packings = noise_packings;
+    s.replicates = replicates;
     if (std::isfinite(data.laboratory.direct_tension)) {
       s.target_tensile = data.laboratory.direct_tension;
       s.tensile_test = dem::TestKind::tension;
@@ -393,6 +401,9 @@ int run(int argc, char** argv, const MpiSession& mpi) {
         calibration::calibrate_strength(s, packing, history, jobs, progress, ranks, replicate);
     if (!root) return r.converged ? 0 : 4;
     nlohmann::json points = calibration::to_json(r.best)["points"];
+    calibration::Evaluation mean_of_best = r.best;  // the envelope Eq. 9 scored: packing 0's with the mean peaks
+    mean_of_best.points = calibration::mean_envelope(r.best);
+    mean_of_best.replicate_points.clear();
     const dem::Parameters best = calibration::strength_parameters(base, r.best.x, packing, jobs);
     dem::write_json_file(dir / "result.json",
                          {{"target", data.name},
@@ -400,7 +411,8 @@ int run(int argc, char** argv, const MpiSession& mpi) {
                           {"best", {{"c_MPa", r.best.x[0] * 1e-6}, {"phi_deg", r.best.x[1] * 180.0 / M_PI},
                                     {"T_MPa", r.best.x[2] * 1e-6}, {"interaction_range", best.contact.interaction_range},
                                     {"E_c_GPa", best.contact.E_c * 1e-9}, {"objective_eq9", r.best.objective},
-                                    {"evaluation", r.best.index}, {"points", points}}},
+                                    {"evaluation", r.best.index}, {"points", points},
+                                    {"replicates", replicates}, {"mean_envelope", calibration::to_json(mean_of_best)["points"]}}},
                           {"evaluations", r.evaluations},
                           {"converged", r.converged},
                           {"on_bounds", calibration::parameters_on_bounds(s, r.best.x)},

@@ -31,8 +31,28 @@ EnvelopePoint point_from_json(const json& p) {
 json to_json(const Evaluation& e) {
   json points = json::array();
   for (const EnvelopePoint& p : e.points) points.push_back(point_to_json(p));
-  return {{"evaluation", e.index}, {"x", e.x}, {"objective", e.objective}, {"points", points}, {"wall_s", e.wall_s},
-          {"packing", e.packing}};
+  json j = {{"evaluation", e.index}, {"x", e.x}, {"objective", e.objective}, {"points", points}, {"wall_s", e.wall_s},
+            {"packing", e.packing}};
+  if (!e.replicate_points.empty()) {
+    json replicates = json::array();
+    for (const auto& envelope : e.replicate_points) {
+      json a = json::array();
+      for (const EnvelopePoint& p : envelope) a.push_back(point_to_json(p));
+      replicates.push_back(a);
+    }
+    j["replicate_points"] = replicates;
+  }
+  return j;
+}
+
+std::vector<EnvelopePoint> mean_envelope(const Evaluation& e) {
+  std::vector<EnvelopePoint> mean = e.points;
+  for (std::size_t i = 0; i < mean.size(); ++i) {
+    double sum = e.points[i].peak_sigma_1;
+    for (const auto& envelope : e.replicate_points) sum += envelope.at(i).peak_sigma_1;
+    mean[i].peak_sigma_1 = sum / static_cast<double>(1 + e.replicate_points.size());
+  }
+  return mean;
 }
 
 Evaluation evaluation_from_json(const json& j) {
@@ -43,6 +63,11 @@ Evaluation evaluation_from_json(const json& j) {
   e.wall_s = j.at("wall_s").get<double>();
   e.packing = j.value("packing", 0);
   for (const json& p : j.at("points")) e.points.push_back(point_from_json(p));
+  if (j.contains("replicate_points"))
+    for (const json& a : j.at("replicate_points")) {
+      e.replicate_points.emplace_back();
+      for (const json& p : a) e.replicate_points.back().push_back(point_from_json(p));
+    }
   return e;
 }
 

@@ -38,12 +38,16 @@ void write_calibration_report(const std::filesystem::path& dir, const StrengthCa
   verification::Plot envelope{"Failure envelope (Fig. 11): target and computed at the best point",
                               "confining pressure p (MPa)", "peak sigma_1 (MPa)", {}};
   verification::PlotSeries target{"target: " + s.target, {}, {}, true, false};
-  verification::PlotSeries computed{"computed, best point", {}, {}, true, true};
+  // With replicates the envelope scored is the mean over the packings.
+  const std::vector<EnvelopePoint> scored = mean_envelope(best);
+  const std::string over = best.replicate_points.empty() ? std::string()
+                                                         : " (mean of " + std::to_string(1 + best.replicate_points.size()) + " packings)";
+  verification::PlotSeries computed{"computed, best point" + over, {}, {}, true, true};
   for (std::size_t i = 0; i < s.pressures.size(); ++i) {
     target.x.push_back(s.pressures[i] * 1e-6);
     target.y.push_back(s.measured_sigma_1[i] * 1e-6);
-    computed.x.push_back(best.points[i].confining_pressure * 1e-6);
-    computed.y.push_back(best.points[i].peak_sigma_1 * 1e-6);
+    computed.x.push_back(scored[i].confining_pressure * 1e-6);
+    computed.y.push_back(scored[i].peak_sigma_1 * 1e-6);
   }
   envelope.series = {target, computed};
   verification::Plot path{"Optimiser path: Eq. 9 per evaluation", "evaluation", "Eq. 9", {}};
@@ -102,9 +106,9 @@ void write_calibration_report(const std::filesystem::path& dir, const StrengthCa
     for (const std::string& b : bounds) md << " " << b << ";";
     md << " the target may be out of reach within these bounds for this packing.\n\n";
   }
-  md << "| p (MPa) | target sigma_1 (MPa) | computed (MPa) | relative error | E (GPa) | nu | stop |\n|---|---|---|---|---|---|---|\n";
+  md << "| p (MPa) | target sigma_1 (MPa) | computed" << over << " (MPa) | relative error | E (GPa) | nu | stop |\n|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < s.pressures.size(); ++i) {
-    const EnvelopePoint& e = best.points[i];
+    const EnvelopePoint& e = scored[i];  // E, nu and the stop: the calibration's packing
     md << "| " << s.pressures[i] * 1e-6 << " | " << s.measured_sigma_1[i] * 1e-6 << " | " << e.peak_sigma_1 * 1e-6
        << " | " << (e.peak_sigma_1 - s.measured_sigma_1[i]) / s.measured_sigma_1[i] << " | " << e.E * 1e-9 << " | "
        << e.nu << " | " << e.stop_reason << " |\n";

@@ -16,12 +16,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <deque>
 #include <sstream>
 
 namespace calibration {
 
 nlohmann::json StrengthCalibrationSettings::as_json() const {
-  return {{"stage", "strength"},
+  nlohmann::json j = {{"stage", "strength"},
           {"target", target},
           {"pressures_Pa", pressures},
           {"measured_sigma_1_Pa", measured_sigma_1},
@@ -43,6 +44,8 @@ nlohmann::json StrengthCalibrationSettings::as_json() const {
           {"base_parameters", nlohmann::json::parse(dem::parameters_as_json(base))},
           {"packing", packing_fingerprint},
           {"extra", extra}};
+  if (replicates > 1) j["replicates"] = replicates;  // absent at 1: histories written before it stay valid
+  return j;
 }
 
 FreeParameters::FreeParameters(const StrengthCalibrationSettings& s) : fixed(s.lower) {
@@ -116,7 +119,10 @@ namespace {
 
 // Evaluation `index` at x: from the history if it got that far (it must be the same point), else
 // computed and appended.
-double evaluate(const StrengthCalibrationSettings& s, const dem::Particles& packing, History& history, int jobs,
+// packing_of(k): packing k (0: the calibration's, k > 0: replicate k), made when first asked for.
+using PackingOf = std::function<const dem::Particles&(int)>;
+
+double evaluate(const StrengthCalibrationSettings& s, const PackingOf& packing_of, History& history, int jobs,
                 int index, const Point& x, const std::function<void(const Evaluation&, const Evaluation&)>& progress,
                 const std::function<Evaluation()>& best_of, const JobRanks& ranks, int packing_index = 0) {
   if (index < static_cast<int>(history.evaluations().size())) {
@@ -131,9 +137,13 @@ double evaluate(const StrengthCalibrationSettings& s, const dem::Particles& pack
   e.index = index;
   e.x = x;
   e.packing = packing_index;
-  e.points = computed_envelope(strength_parameters(s.base, e.x, packing, jobs, ranks), packing, s.pressures, jobs, {}, ranks);
+  const dem::Particles& packing = packing_of(packing_index);
+  const dem::Parameters p = strength_parameters(s.base, e.x, packing, jobs, ranks);
+  e.points = computed_envelope(p, packing, s.pressures, jobs, {}, ranks);
+  for (int k = 1; k < s.replicates; ++k)
+    e.replicate_points.push_back(computed_envelope(p, packing_of(k), s.pressures, jobs, {}, ranks));
   std::vector<double> simulated;
-  for (const EnvelopePoint& p : e.points) simulated.push_back(p.peak_sigma_1);
+  for (const EnvelopePoint& q : mean_envelope(e)) simulated.push_back(q.peak_sigma_1);
   e.objective = envelope_misfit(s.measured_sigma_1, simulated);
   e.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   history.append(e);
@@ -143,7 +153,7 @@ double evaluate(const StrengthCalibrationSettings& s, const dem::Particles& pack
 
 struct NloptContext {
   const StrengthCalibrationSettings* s;
-  const dem::Particles* packing;
+  const PackingOf* packing_of;
   History* history;
   int jobs;
   const JobRanks* ranks;
@@ -168,7 +178,7 @@ double nlopt_objective(unsigned n, const double* u, double*, void* data) {
       nlopt_force_stop(c.opt);
       return HUGE_VAL;
     }
-    return evaluate(*c.s, *c.packing, *c.history, c.jobs, c.next++, x, *c.progress, c.best_of, *c.ranks);
+    return evaluate(*c.s, *c.packing_of, *c.history, c.jobs, c.next++, x, *c.progress, c.best_of, *c.ranks);
   } catch (...) {
     c.error = std::current_exception();
     nlopt_force_stop(c.opt);
@@ -178,7 +188,7 @@ double nlopt_objective(unsigned n, const double* u, double*, void* data) {
 
 // The NLopt baselines on the unit cube of the free parameters: evaluations one at a time, stopping
 // at the budget or once Eq. 9 reaches the tolerance; CRS2's random numbers come from the seed.
-void run_nlopt(const StrengthCalibrationSettings& s, const dem::Particles& packing, History& history, int jobs,
+void run_nlopt(const StrengthCalibrationSettings& s, const PackingOf& packing_of, History& history, int jobs,
                const std::function<void(const Evaluation&, const Evaluation&)>& progress,
                const std::function<Evaluation()>& best_of, const JobRanks& ranks, const FreeParameters& free) {
   const unsigned n = static_cast<unsigned>(free.index.size());
@@ -189,7 +199,7 @@ void run_nlopt(const StrengthCalibrationSettings& s, const dem::Particles& packi
   nlopt_set_maxeval(opt, s.budget);
   nlopt_set_stopval(opt, s.tolerance);
   nlopt_srand(s.seed);
-  NloptContext c{&s, &packing, &history, jobs, &ranks, 0, &progress, best_of, nullptr, opt, &free};
+  NloptContext c{&s, &packing_of, &history, jobs, &ranks, 0, &progress, best_of, nullptr, opt, &free};
   nlopt_set_min_objective(opt, nlopt_objective, &c);
   double f = 0.0;
   nlopt_optimize(opt, u.data(), &f);
@@ -250,8 +260,17 @@ StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings&
   check_budget(s.budget, s.start_design, s.optimizer);
   if (s.start != "controls" && s.start != "input" && s.start != "lhs")
     throw dem::InputError("calibrate: --start " + s.start + ": valid controls | input | lhs");
-  if (s.noise_packings > 1 && !replicate)
-    throw std::invalid_argument("calibrate_strength: noise_packings > 1 needs a replicate packing maker");
+  if ((s.noise_packings > 1 || s.replicates > 1) && !replicate)
+    throw std::invalid_argument("calibrate_strength: noise_packings or replicates > 1 need a replicate packing maker");
+  if (s.replicates < 1 || (s.replicates > 1 && s.noise_packings > 1))
+    throw dem::InputError("calibrate: --replicates " + std::to_string(s.replicates) +
+                          ": valid 1 or more, and above 1 only with --noise-packings 1 (the replicates are the scatter)");
+  std::deque<dem::Particles> replicas;  // replicas[k - 1]: replicate packing k, made when first run on
+  const PackingOf packing_of = [&](int k) -> const dem::Particles& {
+    if (k == 0) return packing;
+    while (static_cast<int>(replicas.size()) < k) replicas.push_back(replicate(static_cast<int>(replicas.size()) + 1));
+    return replicas[k - 1];
+  };
   const FreeParameters free(s);
   if (free.index.empty()) throw dem::InputError("calibrate: every parameter is fixed (lo = hi): nothing to calibrate");
   // The best of the first n evaluations on the calibration's packing. A decision at evaluation k
@@ -273,17 +292,12 @@ StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings&
     return r;
   };
   if (s.optimizer != "gp") {
-    run_nlopt(s, packing, history, jobs, progress, best_of, ranks, free);
+    run_nlopt(s, packing_of, history, jobs, progress, best_of, ranks, free);
     return finish();
   }
   int next = 0;  // the index of the next evaluation
-  std::vector<dem::Particles> replicas;  // replicas[k - 1]: replicate packing k, made when first run on
   auto eval = [&](const Point& x, int packing_index = 0) {
-    const bool ran = next < static_cast<int>(history.evaluations().size());
-    while (packing_index > 0 && !ran && static_cast<int>(replicas.size()) < packing_index)
-      replicas.push_back(replicate(static_cast<int>(replicas.size()) + 1));
-    const dem::Particles& on = packing_index == 0 || ran ? packing : replicas[packing_index - 1];
-    return evaluate(s, on, history, jobs, next++, x, progress, best_of, ranks, packing_index);
+    return evaluate(s, packing_of, history, jobs, next++, x, progress, best_of, ranks, packing_index);
   };
   auto done = [&] {
     return next >= s.budget || (next > 0 && best_among(static_cast<std::size_t>(next)).objective <= s.tolerance);

@@ -23,7 +23,14 @@ struct Evaluation {
   std::vector<EnvelopePoint> points; // each test's result
   double wall_s = 0.0;
   int packing = 0;                   // 0: the calibration's packing; k > 0: replicate k (seed + k), for the scatter
+  // With --replicates R: the envelope on replicate packings 1 .. R-1 as well (points is packing
+  // 0's); the objective is Eq. 9 of the mean peaks (mean_envelope).
+  std::vector<std::vector<EnvelopePoint>> replicate_points;
 };
+
+// The envelope an evaluation is scored by: its points, with each peak sigma_1 the mean over the
+// packings it ran on (the points themselves without replicates).
+std::vector<EnvelopePoint> mean_envelope(const Evaluation& e);
 
 class History {
 public:

@@ -50,6 +50,10 @@ struct StrengthCalibrationSettings {
   int newton_steps = 2;                 // of the controls start, after its three envelopes
   // Packings the objective's scatter is measured over at the start's best point (1: not measured).
   int noise_packings = 1;
+  // Packings every evaluation runs the envelope on (the calibration's and replicates 1 .. R-1):
+  // Eq. 9 of the mean peaks, whose packing noise is 1/sqrt(R) of one packing's (on LdB's six
+  // points one packing's scatter alone is worth Eq. 9 ~ 0.048). R > 1 excludes noise_packings > 1.
+  int replicates = 1;
   std::uint64_t seed = 1;
   dem::Parameters base;                 // every other parameter
   std::string packing_fingerprint;      // of the packing the envelopes are computed on
