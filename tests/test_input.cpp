@@ -116,3 +116,21 @@ TEST(Input, TestTypesAreTheProtocolTable) {
   EXPECT_EQ(dem::test_protocol(TestKind::brazilian).setup, dem::SpecimenSetup::brazilian_disc);
   EXPECT_THROW(dem::read_parameters("", {"test.type=shear_box"}), dem::InputError);
 }
+
+// Every named parameter set a user can pick (examples/*.yaml) reads as an input; the LdB sets
+// carry what their names say (the calibrated set: lambda 1.5, c 170 MPa; see its header).
+TEST(Input, ExampleParameterSetsRead) {
+  int n = 0;
+  for (const auto& f : std::filesystem::directory_iterator(ROCKDEM_SOURCE_DIR "/examples")) {
+    if (f.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(dem::read_parameters(f.path().string())) << f.path();
+    ++n;
+  }
+  EXPECT_GE(n, 3);
+  const dem::Parameters ldb = dem::read_parameters(ROCKDEM_SOURCE_DIR "/examples/ldb_calibrated.yaml");
+  EXPECT_EQ(ldb.contact.interaction_range, 1.5);
+  EXPECT_NEAR(ldb.contact.cohesion, 170e6, 1.0);
+  const dem::Parameters c416 = dem::read_parameters(ROCKDEM_SOURCE_DIR "/examples/ldb_calibrated_lambda1.5_c416.yaml");
+  EXPECT_NEAR(c416.contact.cohesion, 416e6, 1.0);
+  EXPECT_EQ(c416.contact.tensile_strength, ldb.contact.tensile_strength);
+}
