@@ -139,6 +139,10 @@ set_tests_properties(cli_verify_measured_input_unknown_key PROPERTIES PASS_REGUL
 add_test(NAME cli_verify_elastic_refuses_input COMMAND ${verify_exe} --suite elastic --input ${PROJECT_SOURCE_DIR}/examples/ldb_calibrated.yaml
          --out ${CMAKE_CURRENT_BINARY_DIR}/ve_bad)
 set_tests_properties(cli_verify_elastic_refuses_input PROPERTIES PASS_REGULAR_EXPRESSION "^verify: --data, --input and --resume belong to --suite measured")
+add_test(NAME cli_calibrate_replicates_with_noise_packings COMMAND ${calibrate_exe} --target ${PROJECT_SOURCE_DIR}/data/ldb_granite_martin1997
+         --replicates 2 --noise-packings 3 --out ${CMAKE_CURRENT_BINARY_DIR}/calibrate_replicates_bad)
+set_tests_properties(cli_calibrate_replicates_with_noise_packings PROPERTIES PASS_REGULAR_EXPRESSION
+                     "^calibrate: --replicates 2: valid 1 or more, and above 1 only with --noise-packings 1")
 add_test(NAME cli_calibrate_budget_below_design COMMAND ${calibrate_exe} --target ${PROJECT_SOURCE_DIR}/data/ldb_granite_martin1997 --quick --budget 3 --out ${CMAKE_CURRENT_BINARY_DIR}/calibrate_small_budget)
 set_tests_properties(cli_calibrate_budget_below_design PROPERTIES PASS_REGULAR_EXPRESSION "--budget 3 is below the start design of 8")
 

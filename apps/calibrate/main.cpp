@@ -199,6 +199,8 @@ int run(int argc, char** argv, const MpiSession& mpi) {
       throw dem::InputError("calibrate: --stage " + stage + " needs the target's E (> 0 GPa) and nu (in (-1, 0.5)): give "
                             "them in the dataset's laboratory: {E_GPa, nu} or as --E-GPa and --nu");
     if (!target.empty()) calibration::check_budget(budget, design, optimizer);
+    if (replicates > 1 && app.count("--noise-packings") == 0) noise_packings = 1;  // the replicates are the scatter
+    calibration::check_replicates(replicates, noise_packings);
     // An envelope point is a peak: the tests run to 3% axial strain unless the input says otherwise
     // (the default 1% stopped the quick specimen's tests at p >= 20 MPa before their peak).
     // (test.stop_stress_fraction stays at its 0.7: 0.9 would end the tests 12-16% sooner, but on the
@@ -347,9 +349,6 @@ int run(int argc, char** argv, const MpiSession& mpi) {
     s.tolerance = tolerance;
     s.optimizer = optimizer;
     s.start = start;
-    // The replicates measure the scatter themselves (--noise-packings is refused beside them only
-    // when given).
-    if (replicates > 1 && app.count("--noise-packings") == 0) noise_packings = 1;
     s.noise_packings = noise_packings;
     s.replicates = replicates;
     if (std::isfinite(data.laboratory.direct_tension)) {

@@ -212,6 +212,12 @@ double sample_standard_deviation(const std::vector<double>& v) { return std::sqr
 
 }  // namespace
 
+void check_replicates(int replicates, int noise_packings) {
+  if (replicates < 1 || (replicates > 1 && noise_packings > 1))
+    throw dem::InputError("calibrate: --replicates " + std::to_string(replicates) +
+                          ": valid 1 or more, and above 1 only with --noise-packings 1 (the replicates are the scatter)");
+}
+
 void check_budget(int budget, int start_design, const std::string& optimizer) {
   if (optimizer != "gp" && optimizer != "direct-l" && optimizer != "crs2")
     throw dem::InputError("calibrate: --optimizer " + optimizer + ": valid gp | direct-l | crs2");
@@ -262,9 +268,7 @@ StrengthCalibrationOutcome calibrate_strength(const StrengthCalibrationSettings&
     throw dem::InputError("calibrate: --start " + s.start + ": valid controls | input | lhs");
   if ((s.noise_packings > 1 || s.replicates > 1) && !replicate)
     throw std::invalid_argument("calibrate_strength: noise_packings or replicates > 1 need a replicate packing maker");
-  if (s.replicates < 1 || (s.replicates > 1 && s.noise_packings > 1))
-    throw dem::InputError("calibrate: --replicates " + std::to_string(s.replicates) +
-                          ": valid 1 or more, and above 1 only with --noise-packings 1 (the replicates are the scatter)");
+  check_replicates(s.replicates, s.noise_packings);
   std::deque<dem::Particles> replicas;  // replicas[k - 1]: replicate packing k, made when first run on
   const PackingOf packing_of = [&](int k) -> const dem::Particles& {
     if (k == 0) return packing;

@@ -79,6 +79,8 @@ struct StrengthCalibrationOutcome {
 // Refuses a budget the optimiser cannot work with (the GP needs its start design), before anything
 // runs: the program calls it before it writes a file, calibrate_strength again.
 void check_budget(int budget, int start_design, const std::string& optimizer);
+// Throws dem::InputError unless replicates >= 1, and noise_packings is 1 beside replicates > 1.
+void check_replicates(int replicates, int noise_packings);
 
 // A parameter whose bounds coincide (lower == upper) is fixed at that value: the optimisers search
 // the others (the paper's phi = 0 variant, Sec. 4.3: --phi-deg 0,0). The free ones, and the maps
