@@ -46,6 +46,7 @@ PAPER = {  # Table 1 of the paper: its DEM results, and the laboratory values
     "phi_deg": {"dem": 58.0, "lab": 59.0},
     "c_MPa": {"dem": 32.6, "lab": 30.0},
 }
+ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 MICRO = ["--set", "contact.E_c_GPa=104.7", "--set", "contact.ks_kn=0.085", "--set", "contact.cohesion_MPa=429",
          "--set", "contact.friction_deg=68", "--set", "contact.tensile_MPa=34.2"]
 
@@ -141,6 +142,26 @@ def fig12_svg(curves, path, title):
         f.write("\n".join(out) + "\n")
 
 
+def misfit_against_measured(per_seed, envelope_mean):
+    """Eq. 9 of each packing's envelope and of their mean against the measured Lac du Bonnet peaks at
+    the envelope's confinements (data/ldb_granite_martin1997, read as envelope_sweep.py reads a
+    target), and the Eq. 9 the packing scatter alone is worth: sqrt(sum (sd / mean)^2). None when
+    the dataset lacks a confinement of the envelope."""
+    sys.path.insert(0, os.path.join(ROOT, "verification"))
+    from envelope_sweep import read_target
+    dataset = os.path.join(ROOT, "data", "ldb_granite_martin1997")
+    target = read_target(dataset)
+    pressures = [p for p, _ in envelope_mean]
+    if any(float(p) not in target for p in pressures):
+        return None
+    measured = [target[float(p)] for p in pressures]
+    eq9 = lambda sim: math.sqrt(sum(((m - v) / m) ** 2 for m, v in zip(measured, sim)))
+    return {"dataset": os.path.relpath(dataset, ROOT), "pressures_MPa": pressures, "measured_sigma_1_MPa": measured,
+            "per_packing": [eq9([dict(s["envelope"])[p] for p in pressures]) for s in per_seed],
+            "mean_envelope": eq9([m for _, (m, _) in envelope_mean]),
+            "packing_scatter": math.sqrt(sum((sd / m) ** 2 for _, (m, sd) in envelope_mean))}
+
+
 def mean_sd(values):
     return (statistics.mean(values), statistics.stdev(values) if len(values) > 1 else 0.0)
 
@@ -232,11 +253,12 @@ def main():
     summary["phi_deg"] = mean_sd([s["mohr_coulomb"]["phi_deg"] for s in per_seed])
     summary["c_MPa"] = mean_sd([s["mohr_coulomb"]["c_MPa"] for s in per_seed])
     envelope_mean = [(p, mean_sd([dict(s["envelope"])[p] for s in per_seed])) for p, _ in per_seed[0]["envelope"]]
+    against_ldb = misfit_against_measured(per_seed, envelope_mean)
 
     cmd = "verification/paper/reproduce_paper.py" + (" --quick" if a.quick else "") + \
         (f" --params {os.path.relpath(a.params)}" if a.params else "") + (f" --packings {a.packings}" if a.packings else "")
     report = {"command": cmd, "seeds": seeds, "confining_MPa": [0] + pressures, "per_seed": per_seed,
-              "mean_sd": summary, "envelope_mean_sd": envelope_mean, "paper": PAPER,
+              "mean_sd": summary, "envelope_mean_sd": envelope_mean, "eq9_against_measured": against_ldb, "paper": PAPER,
               "wall_s": time.time() - t_start}
     stem = (set_name if set_name else "paper_reproduction") + ("_quick" if a.quick else "")
     with open(os.path.join(a.out, stem + ".json"), "w") as f:
@@ -246,7 +268,8 @@ def main():
              "phi_deg": "phi (deg, envelope fit)", "c_MPa": "c (MPa, envelope fit)"}
     with open(os.path.join(a.out, stem + ".md"), "w") as f:
         f.write(f"# Reproduction of Wang & Tonon (2009), Table 1 and Fig 11\n\nMade by `{cmd}` "
-                f"({len(seeds)} packings, seeds {seeds}; {report['wall_s'] / 60:.0f} min).\n"
+                f"({len(seeds)} packings, seeds {seeds}; {report['wall_s'] / 60:.0f} min for this invocation, "
+                "which reads a run found in --work instead of running it).\n"
                 + (f"Micro parameters from `{os.path.relpath(a.params)}`; 2500 spheres in 16 x 32 mm. " if a.params else
                    "Micro parameters of the paper: E_c 104.7 GPa, K_s/K_n 0.085, c 429 MPa, phi 68 deg, T 34.2 MPa, "
                    "lambda 1.3, 2500 spheres in 16 x 32 mm. ") +
@@ -277,6 +300,13 @@ def main():
         for p, (m, sd) in envelope_mean:
             vals = ", ".join(f"{dict(s['envelope'])[p]:.1f}" for s in per_seed)
             f.write(f"| {p:g} | {m:.1f} | {sd:.1f} | {vals} |\n")
+        if against_ldb:
+            f.write(f"\nEq. 9 against the measured peaks of `{against_ldb['dataset']}` (sigma_1 "
+                    + " / ".join(f"{v:.1f}" for v in against_ldb["measured_sigma_1_MPa"]) + " MPa at "
+                    + " / ".join(f"{p:g}" for p in against_ldb["pressures_MPa"]) + " MPa): per packing "
+                    + " / ".join(f"{v:.3f}" for v in against_ldb["per_packing"])
+                    + f", the mean envelope {against_ldb['mean_envelope']:.3f}. What the packing scatter alone is "
+                    f"worth (root sum of squares of sd / mean over the points): {against_ldb['packing_scatter']:.3f}.\n")
         f.write("\n## Per packing\n\n| seed | E secant 50% (GPa) | E average 40-60% (GPa) | nu secant 50% | q_u (MPa) | strain at peak | crack init. (MPa) | tensile / shear failures (uniaxial) | sigma_t (MPa) | phi (deg) | c (MPa) |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
         for s in per_seed:
             mc = s["mohr_coulomb"]
