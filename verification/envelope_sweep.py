@@ -72,6 +72,12 @@ def slope(xs, ys):
     return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
 
 
+def eq9(measured, simulated):
+    """Eq. 9: sqrt(sum ((sigma_1exp - sigma_1sim) / sigma_1exp)^2) over the points (the C++ twin is
+    calibration::envelope_misfit)."""
+    return sum(((m - s) / m) ** 2 for m, s in zip(measured, simulated)) ** 0.5
+
+
 def read_target(dataset_dir):
     """The peak sigma_1 of each test by confinement, from the flow-mapped test lines of dataset.yaml
     (the format make-dataset and data/*/convert.py write)."""
@@ -172,7 +178,7 @@ def main():
         case = {"value": v, "tests": tests, "envelope_slope": slope([t["p_MPa"] for t in tests], sigma1),
                 "E_GPa": base["E_GPa"], "nu": base["nu"], "bond_coordination": 2.0 * base["n_bonds"] / base["n_particles"]}
         if target is not None:
-            case["eq9"] = sum(((target[t["p_MPa"]] - s) / target[t["p_MPa"]]) ** 2 for t, s in zip(tests, sigma1)) ** 0.5
+            case["eq9"] = eq9([target[t["p_MPa"]] for t in tests], sigma1)
         cases.append(case)
     out = {"input": os.path.relpath(a.input, root), "packing": describe_packing(packing), "quick": a.quick,
            "key": key, "pressures_MPa": pressures, "set": a.sets, "target": a.target or None,

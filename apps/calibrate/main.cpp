@@ -399,10 +399,6 @@ int run(int argc, char** argv, const MpiSession& mpi) {
     const calibration::StrengthCalibrationOutcome r =
         calibration::calibrate_strength(s, packing, history, jobs, progress, ranks, replicate);
     if (!root) return r.converged ? 0 : 4;
-    nlohmann::json points = calibration::to_json(r.best)["points"];
-    calibration::Evaluation mean_of_best = r.best;  // the envelope Eq. 9 scored: packing 0's with the mean peaks
-    mean_of_best.points = calibration::mean_envelope(r.best);
-    mean_of_best.replicate_points.clear();
     const dem::Parameters best = calibration::strength_parameters(base, r.best.x, packing, jobs);
     dem::write_json_file(dir / "result.json",
                          {{"target", data.name},
@@ -410,8 +406,10 @@ int run(int argc, char** argv, const MpiSession& mpi) {
                           {"best", {{"c_MPa", r.best.x[0] * 1e-6}, {"phi_deg", r.best.x[1] * 180.0 / M_PI},
                                     {"T_MPa", r.best.x[2] * 1e-6}, {"interaction_range", best.contact.interaction_range},
                                     {"E_c_GPa", best.contact.E_c * 1e-9}, {"objective_eq9", r.best.objective},
-                                    {"evaluation", r.best.index}, {"points", points},
-                                    {"replicates", replicates}, {"mean_envelope", calibration::to_json(mean_of_best)["points"]}}},
+                                    {"evaluation", r.best.index}, {"points", calibration::points_to_json(r.best.points)},
+                                    {"replicates", replicates},
+                                    // the envelope Eq. 9 scored: packing 0's points with the mean peaks
+                                    {"mean_envelope", calibration::points_to_json(calibration::mean_envelope(r.best))}}},
                           {"evaluations", r.evaluations},
                           {"converged", r.converged},
                           {"on_bounds", calibration::parameters_on_bounds(s, r.best.x)},

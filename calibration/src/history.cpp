@@ -28,18 +28,24 @@ EnvelopePoint point_from_json(const json& p) {
   return q;
 }
 
+json points_to_json(const std::vector<EnvelopePoint>& points) {
+  json a = json::array();
+  for (const EnvelopePoint& p : points) a.push_back(point_to_json(p));
+  return a;
+}
+
+std::vector<EnvelopePoint> points_from_json(const json& a) {
+  std::vector<EnvelopePoint> points;
+  for (const json& p : a) points.push_back(point_from_json(p));
+  return points;
+}
+
 json to_json(const Evaluation& e) {
-  json points = json::array();
-  for (const EnvelopePoint& p : e.points) points.push_back(point_to_json(p));
-  json j = {{"evaluation", e.index}, {"x", e.x}, {"objective", e.objective}, {"points", points}, {"wall_s", e.wall_s},
-            {"packing", e.packing}};
+  json j = {{"evaluation", e.index}, {"x", e.x}, {"objective", e.objective}, {"points", points_to_json(e.points)},
+            {"wall_s", e.wall_s}, {"packing", e.packing}};
   if (!e.replicate_points.empty()) {
     json replicates = json::array();
-    for (const auto& envelope : e.replicate_points) {
-      json a = json::array();
-      for (const EnvelopePoint& p : envelope) a.push_back(point_to_json(p));
-      replicates.push_back(a);
-    }
+    for (const auto& envelope : e.replicate_points) replicates.push_back(points_to_json(envelope));
     j["replicate_points"] = replicates;
   }
   return j;
@@ -62,12 +68,9 @@ Evaluation evaluation_from_json(const json& j) {
   e.objective = j.at("objective").get<double>();
   e.wall_s = j.at("wall_s").get<double>();
   e.packing = j.value("packing", 0);
-  for (const json& p : j.at("points")) e.points.push_back(point_from_json(p));
+  e.points = points_from_json(j.at("points"));
   if (j.contains("replicate_points"))
-    for (const json& a : j.at("replicate_points")) {
-      e.replicate_points.emplace_back();
-      for (const json& p : a) e.replicate_points.back().push_back(point_from_json(p));
-    }
+    for (const json& a : j.at("replicate_points")) e.replicate_points.push_back(points_from_json(a));
   return e;
 }
 

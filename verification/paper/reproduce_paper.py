@@ -91,7 +91,7 @@ def mohr_coulomb(points):
     return {"k": k, "q_MPa": q, "phi_deg": math.degrees(phi), "c_MPa": c}
 
 
-MEASURED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "data", "ldb_granite_martin1997")
+MEASURED = os.path.join(ROOT, "data", "ldb_granite_martin1997")
 
 
 def measured_curve(p):
@@ -148,17 +148,15 @@ def misfit_against_measured(per_seed, envelope_mean):
     target), and the Eq. 9 the packing scatter alone is worth: sqrt(sum (sd / mean)^2). None when
     the dataset lacks a confinement of the envelope."""
     sys.path.insert(0, os.path.join(ROOT, "verification"))
-    from envelope_sweep import read_target
-    dataset = os.path.join(ROOT, "data", "ldb_granite_martin1997")
-    target = read_target(dataset)
+    from envelope_sweep import eq9, read_target
+    target = read_target(MEASURED)
     pressures = [p for p, _ in envelope_mean]
     if any(float(p) not in target for p in pressures):
         return None
     measured = [target[float(p)] for p in pressures]
-    eq9 = lambda sim: math.sqrt(sum(((m - v) / m) ** 2 for m, v in zip(measured, sim)))
-    return {"dataset": os.path.relpath(dataset, ROOT), "pressures_MPa": pressures, "measured_sigma_1_MPa": measured,
-            "per_packing": [eq9([dict(s["envelope"])[p] for p in pressures]) for s in per_seed],
-            "mean_envelope": eq9([m for _, (m, _) in envelope_mean]),
+    return {"dataset": os.path.relpath(MEASURED, ROOT), "pressures_MPa": pressures, "measured_sigma_1_MPa": measured,
+            "per_packing": [eq9(measured, [dict(s["envelope"])[p] for p in pressures]) for s in per_seed],
+            "mean_envelope": eq9(measured, [m for _, (m, _) in envelope_mean]),
             "packing_scatter": math.sqrt(sum((sd / m) ** 2 for _, (m, sd) in envelope_mean))}
 
 

@@ -58,6 +58,8 @@ private:
 nlohmann::json to_json(const Evaluation& e);
 nlohmann::json point_to_json(const EnvelopePoint& p);  // SI, exact
 EnvelopePoint point_from_json(const nlohmann::json& j);
+nlohmann::json points_to_json(const std::vector<EnvelopePoint>& points);  // an envelope, point by point
+std::vector<EnvelopePoint> points_from_json(const nlohmann::json& a);
 Evaluation evaluation_from_json(const nlohmann::json& j);
 
 }  // namespace calibration
