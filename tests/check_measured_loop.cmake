@@ -58,6 +58,14 @@ endif()
 if(NOT CMAKE_MATCH_1 STREQUAL CMAKE_MATCH_2)
   message(FATAL_ERROR "laboratory nu ${CMAKE_MATCH_1} against the base's ${CMAKE_MATCH_2} on a dataset the base made")
 endif()
+# It is a term of chi2, read over the model's scatter of the gauge nu: 0 sd here (the same run; the
+# dataset keeps 10 digits, so at most ~1e-10 sd).
+if(NOT report MATCHES "gauge nu [0-9.e-]+: (-?[0-9.e+-]+) sd \\(one term of chi2")
+  message(FATAL_ERROR "report.md does not score the laboratory nu as a term of chi2")
+endif()
+if(NOT (CMAKE_MATCH_1 STREQUAL "0" OR CMAKE_MATCH_1 MATCHES "e-(0[6-9]|[1-9][0-9])$"))
+  message(FATAL_ERROR "the laboratory nu of a dataset the base made reads ${CMAKE_MATCH_1} sd from the base's")
+endif()
 # A second start on the same --out without --resume is refused (the history is never overwritten).
 execute_process(COMMAND ${VERIFY} --suite measured --quick --data ${OUT}/plain --out ${OUT}/loop
                 RESULT_VARIABLE rc ERROR_VARIABLE err)

@@ -245,6 +245,21 @@ TEST(ModulusEvidence, SlopeOverTheWindowAndInverseVarianceMean) {
   EXPECT_TRUE(std::isnan(log_variance({2.0})));
 }
 
+// The laboratory nu's term: its difference from the gauge nu over the model's scatter counted for
+// both specimens. A dilating specimen's reading above 0.5 is a reading (the laboratory reads nu the
+// same way); NaN, a gauge that read no modulus, is none.
+TEST(ModulusEvidence, LaboratoryPoissonRatioIsReadOverBothSpecimensScatter) {
+  EXPECT_NEAR(poisson_ratio_variance({0.20, 0.30, NAN}), 0.005, 1e-15);
+  EXPECT_NEAR(poisson_ratio_variance({0.5, 0.7}), 0.02, 1e-15);
+  EXPECT_TRUE(std::isnan(poisson_ratio_variance({0.25, NAN})));
+  EXPECT_NEAR(laboratory_poisson_z(0.26, 0.22, 4e-4, 2.0), 0.04 / std::sqrt(8e-4), 1e-12);
+  EXPECT_NEAR(laboratory_poisson_z(0.20, 0.25, 1e-4, 1.0), -5.0, 1e-12);
+  EXPECT_NEAR(laboratory_poisson_z(0.26, 0.66, 0.02, 2.0), -2.0, 1e-12);  // a dilating specimen
+  EXPECT_TRUE(std::isnan(laboratory_poisson_z(0.26, NAN, 4e-4, 2.0)));   // no gauge reading
+  EXPECT_TRUE(std::isnan(laboratory_poisson_z(NAN, 0.22, 4e-4, 2.0)));   // no laboratory nu
+  EXPECT_TRUE(std::isnan(laboratory_poisson_z(0.26, 0.22, 0.0, 2.0)));   // no scatter measured
+}
+
 // The add step's search brackets the least chi2 before it refines it: on chi2 = 100 (u - 0.3)^2
 // from u = 0 and 0.2 it steps outward by the distance to the next (0.2); with the minimum
 // bracketed the parabola's vertex is 0.3 exactly, then the middles beside the best, the wider side

@@ -44,13 +44,14 @@ json residual_json(const CurveResidual& r) {
   return j;
 }
 
-// The unconfined test's gauge nu (ISRM average over 40-60% of the peak), when the run has an
-// unconfined test and its gauges read an elastic constant.
+// The unconfined test's gauge nu (ISRM average over 40-60% of the peak: d lateral / d axial, above
+// 0.5 where the specimen dilates there), when the run has an unconfined test and its gauges read a
+// modulus.
 std::optional<double> unconfined_gauge_nu(const LoopRun& r) {
   if (r.points.empty() || r.points.front().confining_pressure != 0.0) return std::nullopt;
-  const double nu = r.points.front().nu_gauge;
-  if (!(nu > -1.0 && nu < 0.5)) return std::nullopt;
-  return nu;
+  const EnvelopePoint& e = r.points.front();
+  if (!(e.E_gauge > 0.0) || !std::isfinite(e.E_gauge) || !std::isfinite(e.nu_gauge)) return std::nullopt;
+  return e.nu_gauge;
 }
 
 json run_json(const LoopRun& r) {
@@ -59,6 +60,7 @@ json run_json(const LoopRun& r) {
   return {{"stage", r.stage}, {"label", r.label}, {"chi2_all", r.all.value}, {"segments_all", r.all.segments},
           {"chi2_fit_tests", r.fit.value}, {"chi2_held_out_tests", r.held_out.value}, {"residual", res},
           {"lab_modulus_z", std::isfinite(r.lab_modulus_z) ? json(r.lab_modulus_z) : json()},
+          {"lab_poisson_z", std::isfinite(r.lab_poisson_z) ? json(r.lab_poisson_z) : json()},
           {"unconfined_gauge_nu", unconfined_gauge_nu(r) ? json(*unconfined_gauge_nu(r)) : json()}, {"wall_s", r.wall_s}};
 }
 
@@ -134,7 +136,8 @@ json to_json(const LoopOutcome& o) {
                               {"specimens_in_variance", specimens_in_residual},
                               {"base_realization_chi2", o.base_realization_chi2},
                               {"gauge_E_sd_relative", std::isfinite(o.scatter_E_relative) ? json(o.scatter_E_relative) : json()},
-                              {"curve_E_sd_relative", std::isfinite(o.scatter_curve_E_relative) ? json(o.scatter_curve_E_relative) : json()}}},
+                              {"curve_E_sd_relative", std::isfinite(o.scatter_curve_E_relative) ? json(o.scatter_curve_E_relative) : json()},
+                              {"gauge_nu_sd", std::isfinite(o.scatter_nu_sd) ? json(o.scatter_nu_sd) : json()}}},
           {"base", run_json(o.base)},
           {"chi2_95_base", o.chi2_95},
           {"residual_significant", o.significant},
@@ -179,8 +182,9 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
   md << "; peak sd";
   for (double v : o.scatter_peak_sd) md << " " << f4(v * 1e-6);
   md << " MPa (by confinement); sd of ln E " << (std::isfinite(o.scatter_E_relative) ? f4(100.0 * o.scatter_E_relative) + "% (unconfined gauges), " : "")
-     << f4(100.0 * o.scatter_curve_E_relative) << "% (a curve's slope over its linear segment). "
-     << "A point's variance counts it twice (the measured specimen and the computed one); so does the laboratory E's term of chi2.\n\n";
+     << f4(100.0 * o.scatter_curve_E_relative) << "% (a curve's slope over its linear segment)"
+     << (std::isfinite(o.scatter_nu_sd) ? "; sd of the unconfined gauge nu " + f4(o.scatter_nu_sd) : std::string()) << ". "
+     << "A point's variance counts it twice (the measured specimen and the computed one); so do the laboratory E's and nu's terms of chi2.\n\n";
   md << "## 2. Residual of the base model (measured - computed sigma_1)\n\n"
      << "| p (MPa) | toe mean / rms (MPa) | linear | pre-peak | peak (MPa) | chi2 |\n|---|---|---|---|---|---|\n";
   for (const CurveResidual& r : o.base.residual) {
@@ -210,6 +214,9 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
   }
   if (std::isfinite(o.base.lab_modulus_z))
     md << "\nLaboratory E against the unconfined test's gauge E: " << f4(o.base.lab_modulus_z) << " sd (one term of chi2).\n";
+  if (std::isfinite(o.base.lab_poisson_z))
+    md << "\nLaboratory nu " << f4(data.laboratory.nu) << " against the unconfined test's gauge nu " << f4(o.base.points.front().nu_gauge)
+       << ": " << f4(o.base.lab_poisson_z) << " sd (one term of chi2; no rescale of the base moves nu).\n";
   md << "\nchi2 " << f4(o.base.all.value) << " over " << o.base.all.segments << " segments; its 95% point for noise alone "
      << f4(o.chi2_95) << ": the residual is " << (o.significant ? "significant" : "within the noise") << ".\n\n";
   if (!o.ranking.empty()) {
@@ -243,14 +250,14 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
   if (o.verdict == "explained" && best) md << ", after " << f4(rms_percent(best->run)) << "% (" << o.effect << ")";
   else if (best) md << "; best candidate " << best->effect << " " << f4(rms_percent(best->run)) << "% (not attributed)";
   md << "\n";
-  // Poisson's ratio is a measured quantity the curves do not carry (no lateral strain): reported
-  // beside the error, not scored (the model's scatter of the gauge nu is not measured yet).
+  // Poisson's ratio is a measured quantity the curves do not carry (no lateral strain): beside the
+  // error, what each fit leaves of it (its term is in chi2 above).
   if (std::isfinite(data.laboratory.nu) && unconfined_gauge_nu(o.base)) {
     md << "\nLaboratory nu " << f4(data.laboratory.nu) << " against the unconfined test's gauge nu (40-60% of the peak): base "
        << f4(*unconfined_gauge_nu(o.base));
     for (const CandidateFit& f : o.fits)
       if (unconfined_gauge_nu(f.run)) md << "; " << f.effect << " at " << f4(f.value) << ": " << f4(*unconfined_gauge_nu(f.run));
-    md << " (reported, not scored).\n";
+    md << (std::isfinite(o.base.lab_poisson_z) ? " (scored: one term of chi2).\n" : " (reported, not scored: no scatter of the gauge nu measured).\n");
   }
 
   // Plots: each test's curves before and after over the data, and the residual before and after.

@@ -230,6 +230,7 @@ private:
   struct Noise {
     ModelScatter curves;
     double gauge_log_var = NAN, curve_log_var = NAN;  // of ln E: the unconfined gauge E, a curve's slope
+    double gauge_nu_var = NAN;                         // of the unconfined gauge nu
   };
 
   void score(LoopRun& r) const { score(r, noise_); }
@@ -263,6 +264,13 @@ private:
         ++c->segments;
       }
     }
+    // So is the laboratory nu, which no rescale of the base moves (modulus_evidence.hpp).
+    r.lab_poisson_z = nu_from_gauge_ ? laboratory_poisson_z(d_.laboratory.nu, gauge_nu(r), noise.gauge_nu_var, specimens_in_residual) : NAN;
+    if (std::isfinite(r.lab_poisson_z))
+      for (ChiSquare* c : {&r.all, &r.fit}) {
+        c->value += r.lab_poisson_z * r.lab_poisson_z;
+        ++c->segments;
+      }
   }
 
   // The peaks' own noise as a relative tolerance on their mean ratio: below it a re-fit of the
@@ -300,9 +308,13 @@ private:
       for (const EnvelopePoint& e : r.points) curves.back().push_back(model_curve(e, gauge_));
     }
     n.curves = pooled_model_scatter(measured, pressures_, curves, specimens_in_residual);
-    std::vector<double> gauge;
-    for (const LoopRun& r : runs) gauge.push_back(r.points.front().E_gauge);
+    std::vector<double> gauge, nu;
+    for (const LoopRun& r : runs) {
+      gauge.push_back(r.points.front().E_gauge);
+      nu.push_back(gauge_nu(r));
+    }
     n.gauge_log_var = E_from_gauge_ ? log_variance(gauge) : NAN;
+    n.gauge_nu_var = nu_from_gauge_ ? poisson_ratio_variance(nu) : NAN;
     double v = 0.0;
     int tests = 0;
     for (std::size_t k = 0; k < scored_.size(); ++k) {
@@ -329,6 +341,7 @@ private:
     for (double v : noise_.curves.peak_variance) o_.scatter_peak_sd.push_back(std::sqrt(v / specimens_in_residual));
     o_.scatter_E_relative = std::sqrt(noise_.gauge_log_var);
     o_.scatter_curve_E_relative = std::sqrt(noise_.curve_log_var);
+    o_.scatter_nu_sd = std::sqrt(noise_.gauge_nu_var);
     realizations_ = std::move(runs);
     o_.base_realization_chi2.clear();
     for (LoopRun& r : realizations_) {
@@ -336,6 +349,12 @@ private:
       o_.base_realization_chi2.push_back(r.all.value);
     }
     start = realizations_.front();
+  }
+
+  // The unconfined test's gauge nu; NaN where its gauge read no modulus (E 0 or NaN).
+  static double gauge_nu(const LoopRun& r) {
+    const EnvelopePoint& e = r.points.front();
+    return e.E_gauge > 0.0 && std::isfinite(e.E_gauge) ? e.nu_gauge : NAN;
   }
 
   // The slope of test k's computed curve over the measured curve's linear segment (the stress range
@@ -385,6 +404,7 @@ private:
   void fit_base() {
     const MeasuredTest& lowest = d_.tests[scored_.front()];
     E_from_gauge_ = std::isfinite(d_.laboratory.E) && lowest.confining_pressure == 0.0;
+    nu_from_gauge_ = std::isfinite(d_.laboratory.nu) && lowest.confining_pressure == 0.0;
     if (E_from_gauge_) {
       o_.E_target = d_.laboratory.E;
       o_.E_target_source = gauge_ ? "laboratory E (the unconfined test's gauges, ISRM average), with every curve's slope over its linear segment"
@@ -442,12 +462,15 @@ private:
       for (std::size_t g = 0; g < 3; ++g) s.push_back(change(o_.base.residual[k].lateral[g], with.residual[k].lateral[g]));
     }
     if (std::isfinite(o_.base.lab_modulus_z)) s.push_back(o_.base.lab_modulus_z - with.lab_modulus_z);
+    if (std::isfinite(o_.base.lab_poisson_z))
+      s.push_back(std::isfinite(with.lab_poisson_z) ? o_.base.lab_poisson_z - with.lab_poisson_z : 0.0);
     return s;
   }
 
   void trace() {
     std::vector<double> r = residual_features(o_.base.residual);
     if (std::isfinite(o_.base.lab_modulus_z)) r.push_back(o_.base.lab_modulus_z);
+    if (std::isfinite(o_.base.lab_poisson_z)) r.push_back(o_.base.lab_poisson_z);
     for (const EffectCandidate& c : effect_candidates()) {
       Scales k;
       const LoopRun t = at_value("trace", c, c.probe, k, 1);
@@ -608,8 +631,14 @@ private:
     // estimate swings widely (case03 of /tmp/blind/run9: sd 53% at the fitted base, 0.3% at the
     // fitted microcracks): pooled with the base's (equal degrees of freedom), the same gauge.
     Noise own = scatter_of(runs);
-    if (std::isfinite(own.gauge_log_var) && std::isfinite(noise_.gauge_log_var))
-      own.gauge_log_var = 0.5 * (own.gauge_log_var + noise_.gauge_log_var);
+    // The same for the gauge nu. A term the base's chi2 has, its own has (the base's variance where
+    // its own realizations read too few), and none the base's has not: the same segments, the
+    // same 95% point.
+    const auto pooled = [](double own_var, double base_var) {
+      return std::isfinite(base_var) ? (std::isfinite(own_var) ? 0.5 * (own_var + base_var) : base_var) : NAN;
+    };
+    own.gauge_log_var = pooled(own.gauge_log_var, noise_.gauge_log_var);
+    own.gauge_nu_var = pooled(own.gauge_nu_var, noise_.gauge_nu_var);
     f.own_scatter_chi2.clear();
     for (LoopRun& r : runs) {
       score(r, own);
@@ -661,7 +690,7 @@ private:
   std::vector<std::size_t> scored_;   // dataset indices of the tests with curves, by confinement
   std::vector<std::size_t> held_;     // positions in scored_ held out from the add step's fits
   std::vector<double> pressures_;
-  bool gauge_ = false, E_from_gauge_ = false;
+  bool gauge_ = false, E_from_gauge_ = false, nu_from_gauge_ = false;
   double specimen_E_ = 0.0;
   Noise noise_;  // the model's scatter at the fitted base
   std::vector<CurveModulus> measured_modulus_;  // per scored test, over its linear segment

@@ -47,4 +47,16 @@ double log_variance(const std::vector<double>& v) {
   return sample_moments(l).variance;
 }
 
+double poisson_ratio_variance(const std::vector<double>& nu) {
+  std::vector<double> v;
+  for (double x : nu)
+    if (std::isfinite(x)) v.push_back(x);
+  return sample_moments(v).variance;
+}
+
+double laboratory_poisson_z(double nu_lab, double nu, double variance, double specimens) {
+  if (!(nu_lab > -1.0 && nu_lab < 0.5) || !std::isfinite(nu) || !(variance > 0.0) || !std::isfinite(variance)) return NAN;
+  return (nu_lab - nu) / std::sqrt(specimens * variance);
+}
+
 }  // namespace calibration

@@ -91,10 +91,12 @@ struct LoopRun {
   std::string label;                 // what was run
   std::vector<EnvelopePoint> points;
   std::vector<CurveResidual> residual;  // per scored test, in the dataset's order
-  ChiSquare all, fit, held_out;     // the laboratory E's term in all and fit (when scored)
+  ChiSquare all, fit, held_out;     // the laboratory E's and nu's terms in all and fit (when scored)
   // ln(laboratory E / the unconfined test's gauge E) over its sd (NaN: no laboratory E, or before the
   // model's scatter is known): one more term of chi2 (calibration/modulus_evidence.hpp).
   double lab_modulus_z = NAN;
+  // (laboratory nu - the unconfined test's gauge nu) over its sd: another term of chi2, the same way.
+  double lab_poisson_z = NAN;
   double wall_s = 0.0;
   bool reused = false;               // read back from the history
 };
@@ -152,6 +154,7 @@ struct LoopOutcome {
   std::vector<double> scatter_peak_sd;
   double scatter_E_relative = NAN;        // of the unconfined gauge E (ln E's sd; NaN without a laboratory E)
   double scatter_curve_E_relative = NAN;  // of a curve's slope, pooled over the tests
+  double scatter_nu_sd = NAN;             // of the unconfined gauge nu (NaN without a laboratory nu)
   std::vector<double> base_realization_chi2;  // of the realizations at the fitted base
   LoopRun base;
   double chi2_95 = 0.0;              // for the base's segments
