@@ -63,8 +63,9 @@ endif()
 if(NOT report MATCHES "gauge nu [0-9.e-]+: (-?[0-9.e+-]+) sd \\(one term of chi2")
   message(FATAL_ERROR "report.md does not score the laboratory nu as a term of chi2")
 endif()
-if(NOT (CMAKE_MATCH_1 STREQUAL "0" OR CMAKE_MATCH_1 MATCHES "e-(0[6-9]|[1-9][0-9])$"))
-  message(FATAL_ERROR "the laboratory nu of a dataset the base made reads ${CMAKE_MATCH_1} sd from the base's")
+set(nu_z ${CMAKE_MATCH_1})  # (the next MATCHES resets CMAKE_MATCH_1)
+if(NOT (nu_z STREQUAL "0" OR nu_z MATCHES "e-(0[6-9]|[1-9][0-9])$"))
+  message(FATAL_ERROR "the laboratory nu of a dataset the base made reads ${nu_z} sd from the base's")
 endif()
 # A second start on the same --out without --resume is refused (the history is never overwritten).
 execute_process(COMMAND ${VERIFY} --suite measured --quick --data ${OUT}/plain --out ${OUT}/loop

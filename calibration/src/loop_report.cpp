@@ -44,16 +44,6 @@ json residual_json(const CurveResidual& r) {
   return j;
 }
 
-// The unconfined test's gauge nu (ISRM average over 40-60% of the peak: d lateral / d axial, above
-// 0.5 where the specimen dilates there), when the run has an unconfined test and its gauges read a
-// modulus.
-std::optional<double> unconfined_gauge_nu(const LoopRun& r) {
-  if (r.points.empty() || r.points.front().confining_pressure != 0.0) return std::nullopt;
-  const EnvelopePoint& e = r.points.front();
-  if (!(e.E_gauge > 0.0) || !std::isfinite(e.E_gauge) || !std::isfinite(e.nu_gauge)) return std::nullopt;
-  return e.nu_gauge;
-}
-
 json run_json(const LoopRun& r) {
   json res = json::array();
   for (const CurveResidual& c : r.residual) res.push_back(residual_json(c));

@@ -17,6 +17,13 @@
 
 namespace calibration {
 
+std::optional<double> unconfined_gauge_nu(const LoopRun& r) {
+  if (r.points.empty() || r.points.front().confining_pressure != 0.0) return std::nullopt;
+  const EnvelopePoint& e = r.points.front();
+  if (!(e.E_gauge > 0.0) || !std::isfinite(e.E_gauge) || !std::isfinite(e.nu_gauge)) return std::nullopt;
+  return e.nu_gauge;
+}
+
 using json = nlohmann::json;
 
 json LoopSettings::as_json(const Dataset& d, const std::string& packing) const {
@@ -252,25 +259,24 @@ private:
       (std::find(held_.begin(), held_.end(), k) != held_.end() ? held : fit).push_back(r.residual[k]);
     r.fit = chi_square(fit);
     r.held_out = chi_square(held);
-    // The laboratory E is one more observation, of the unconfined test (never held out): its
-    // reading against the gauge E over its sd, the two specimens' scatter (modulus_evidence.hpp).
+    // One more observation of the unconfined test (never held out), z its reading over its sd.
+    const auto add_term = [&r](double z) {
+      if (!std::isfinite(z)) return;
+      for (ChiSquare* c : {&r.all, &r.fit}) {
+        c->value += z * z;
+        ++c->segments;
+      }
+    };
+    // The laboratory E: its reading against the gauge E over its sd, the two specimens' scatter
+    // (modulus_evidence.hpp). (A run whose gauge read no modulus, E_gauge NaN or 0, has no such term.)
     r.lab_modulus_z = NAN;
-    // (A run whose gauge read no modulus, E_gauge NaN or 0, has no such term.)
     const double E_gauge = r.points.front().E_gauge;
-    if (E_from_gauge_ && std::isfinite(noise.gauge_log_var) && noise.gauge_log_var > 0.0 && std::isfinite(E_gauge) && E_gauge > 0.0) {
+    if (E_from_gauge_ && std::isfinite(noise.gauge_log_var) && noise.gauge_log_var > 0.0 && std::isfinite(E_gauge) && E_gauge > 0.0)
       r.lab_modulus_z = std::log(o_.E_target / E_gauge) / std::sqrt(specimens_in_residual * noise.gauge_log_var);
-      for (ChiSquare* c : {&r.all, &r.fit}) {
-        c->value += r.lab_modulus_z * r.lab_modulus_z;
-        ++c->segments;
-      }
-    }
+    add_term(r.lab_modulus_z);
     // So is the laboratory nu, which no rescale of the base moves (modulus_evidence.hpp).
-    r.lab_poisson_z = nu_from_gauge_ ? laboratory_poisson_z(d_.laboratory.nu, gauge_nu(r), noise.gauge_nu_var, specimens_in_residual) : NAN;
-    if (std::isfinite(r.lab_poisson_z))
-      for (ChiSquare* c : {&r.all, &r.fit}) {
-        c->value += r.lab_poisson_z * r.lab_poisson_z;
-        ++c->segments;
-      }
+    r.lab_poisson_z = nu_from_gauge_ ? laboratory_poisson_z(d_.laboratory.nu, unconfined_gauge_nu(r).value_or(NAN), noise.gauge_nu_var, specimens_in_residual) : NAN;
+    add_term(r.lab_poisson_z);
   }
 
   // The peaks' own noise as a relative tolerance on their mean ratio: below it a re-fit of the
@@ -311,7 +317,7 @@ private:
     std::vector<double> gauge, nu;
     for (const LoopRun& r : runs) {
       gauge.push_back(r.points.front().E_gauge);
-      nu.push_back(gauge_nu(r));
+      nu.push_back(unconfined_gauge_nu(r).value_or(NAN));
     }
     n.gauge_log_var = E_from_gauge_ ? log_variance(gauge) : NAN;
     n.gauge_nu_var = nu_from_gauge_ ? poisson_ratio_variance(nu) : NAN;
@@ -349,12 +355,6 @@ private:
       o_.base_realization_chi2.push_back(r.all.value);
     }
     start = realizations_.front();
-  }
-
-  // The unconfined test's gauge nu; NaN where its gauge read no modulus (E 0 or NaN).
-  static double gauge_nu(const LoopRun& r) {
-    const EnvelopePoint& e = r.points.front();
-    return e.E_gauge > 0.0 && std::isfinite(e.E_gauge) ? e.nu_gauge : NAN;
   }
 
   // The slope of test k's computed curve over the measured curve's linear segment (the stress range

@@ -55,6 +55,7 @@
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -100,6 +101,11 @@ struct LoopRun {
   double wall_s = 0.0;
   bool reused = false;               // read back from the history
 };
+
+// The unconfined test's gauge nu (ISRM average over 40-60% of the peak: d lateral / d axial, above
+// 0.5 where the specimen dilates there), when the run's lowest test is unconfined and its gauges
+// read a modulus: what the laboratory nu's term of chi2 and the report read.
+std::optional<double> unconfined_gauge_nu(const LoopRun& r);
 
 struct CandidateScore {
   std::string effect, parameter;
