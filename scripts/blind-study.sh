@@ -3,12 +3,17 @@
 # effect, and two distortions outside the catalogue, make-dataset writes an anonymous dataset
 # (caseNN: nothing in it names what made it; the key goes to OUT/keys/), the loop runs on it
 # (verify --suite measured --quick), and OUT/summary.md sets each verdict beside its key.
-#   scripts/blind-study.sh OUT [BIN_DIR]     (BIN_DIR: where verify and make-dataset are; build/bin)
-# The planted values are not the loop's probe values (calibration/effect_candidates.cpp).
+#   scripts/blind-study.sh OUT [BIN_DIR] [CASE ...]   (BIN_DIR: where verify and make-dataset are,
+#                                                     build/bin; CASE: run only these, e.g. case11)
+# The planted values are not the loop's probe values (calibration/effect_candidates.cpp). Cases 11-13
+# plant three of the effects at 1.5-2.4 times the strength of 03, 05 and 07: an error cut is bounded by
+# the error before over the floor a right model leaves (the report's "floor"), and at the weaker
+# strengths that bound is near 3x.
 # ~6 min a case on 2 cores (the 300-sphere specimen).
 set -euo pipefail
 out=${1:?usage: scripts/blind-study.sh OUT [BIN_DIR]}
 bin=${2:-$(dirname "$0")/../build/bin}
+only=("${@:3}")
 mkdir -p "$out/data" "$out/keys" "$out/loops"
 cases=(
   "none|"
@@ -21,26 +26,30 @@ cases=(
   "load_cell_offset|--load-cell-offset-MPa 8"
   "confining_mislabelled|--confining-label-factor 1.2"
   "rolling_resistance|--effect rolling_resistance=0.3"
+  "microcracks|--effect microcracks=0.45"
+  "end_non_flatness|--effect end_non_flatness=0.0016"
+  "bond_moments|--effect bond_moments=1.2"
 )
-echo "| case | planted | verdict | effect found | value | sd | error before -> after (%) | wall (s) |" > "$out/summary.md"
-echo "|---|---|---|---|---|---|---|---|" >> "$out/summary.md"
+echo "| case | planted | verdict | effect found | value | sd | error before -> after (%) | floor before, after (%) | largest cut (before / floor) | wall (s) |" > "$out/summary.md"
+echo "|---|---|---|---|---|---|---|---|---|---|" >> "$out/summary.md"
 n=0
 for c in "${cases[@]}"; do
   n=$((n + 1))
   id=$(printf "case%02d" $n)
   planted=${c%%|*}
   args=${c#*|}
+  if [ ${#only[@]} -gt 0 ] && [[ ! " ${only[*]} " == *" $id "* ]]; then continue; fi
   # A case that fails is reported as failed with its log's last line; the others still run.
   if ! { [ -f "$out/data/$id/dataset.yaml" ] || "$bin/make-dataset" --quick --out "$out/data/$id" --key "$out/keys/$id.json" \
            $args > "$out/keys/$id.log" 2>&1; }; then
-    echo "| $id | $planted $args | make-dataset failed: $(tail -1 "$out/keys/$id.log") | | | | | |" >> "$out/summary.md"
+    echo "| $id | $planted $args | make-dataset failed: $(tail -1 "$out/keys/$id.log") | | | | | | | |" >> "$out/summary.md"
     continue
   fi
   resume=""
   [ -f "$out/loops/$id/history.jsonl" ] && resume="--resume"
   if ! { [ -f "$out/loops/$id/report.json" ] || "$bin/verify" --suite measured --quick --data "$out/data/$id" \
            --out "$out/loops/$id" $resume > "$out/loops/$id.log" 2>&1; }; then
-    echo "| $id | $planted $args | loop failed: $(tail -1 "$out/loops/$id.log") | | | | | |" >> "$out/summary.md"
+    echo "| $id | $planted $args | loop failed: $(tail -1 "$out/loops/$id.log") | | | | | | | |" >> "$out/summary.md"
     continue
   fi
   python3 - "$out/loops/$id/report.json" "$id" "$planted $args" >> "$out/summary.md" <<'PY'
@@ -50,7 +59,10 @@ after = r["error_after_rms_percent"]
 val = "-" if r["value"] is None else "%.4g" % r["value"]
 sd = "-" if r["sigma"] is None else "%.2g" % r["sigma"]
 err = "%.3g" % r["error_before_rms_percent"] + (" -> %.3g" % after if after is not None else "")
-print(f"| {sys.argv[2]} | {sys.argv[3]} | {r['verdict']} | {r['effect'] or '-'} | {val} | {sd} | {err} | {r['wall_s']:.0f} |")
+fb, fa = r["error_floor_before_rms_percent"], r["error_floor_after_rms_percent"]
+floor = "%.3g" % fb + (", %.3g" % fa if fa is not None else "")
+bound = "%.2g" % (r["error_before_rms_percent"] / fb)
+print(f"| {sys.argv[2]} | {sys.argv[3]} | {r['verdict']} | {r['effect'] or '-'} | {val} | {sd} | {err} | {floor} | {bound} | {r['wall_s']:.0f} |")
 PY
   tail -1 "$out/summary.md"
 done

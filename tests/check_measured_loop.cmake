@@ -67,6 +67,27 @@ set(nu_z ${CMAKE_MATCH_1})  # (the next MATCHES resets CMAKE_MATCH_1)
 if(NOT (nu_z STREQUAL "0" OR nu_z MATCHES "e-(0[6-9]|[1-9][0-9])$"))
   message(FATAL_ERROR "the laboratory nu of a dataset the base made reads ${nu_z} sd from the base's")
 endif()
+# The error's floor (what a right model leaves): never below the stated stress error over the peak,
+# and on a dataset the base made from the same specimen the error is the digitizer's noise alone,
+# not above the floor (which also counts two specimens' scatter; 1.5x for the rms's own scatter
+# over one curve's ~40 points).
+file(READ ${OUT}/loop/report.json json_report)
+string(JSON before GET "${json_report}" error_before_rms_percent)
+string(JSON floor GET "${json_report}" error_floor_before_rms_percent)
+string(JSON u_stress GET "${json_report}" uncertainty stress_MPa)
+string(JSON peak GET "${json_report}" base residual 0 measured_peak_MPa)
+if(NOT report MATCHES "The floor, what a right model would leave")
+  message(FATAL_ERROR "report.md does not state the error's floor")
+endif()
+# if() compares decimal numbers; math() has integers only, so awk does the two products.
+execute_process(COMMAND awk "BEGIN{print ${floor} * 1.5, 100 * ${u_stress} / ${peak}}" OUTPUT_VARIABLE bounds)
+string(REPLACE " " ";" bounds "${bounds}")
+list(GET bounds 0 floor_x1_5)
+list(GET bounds 1 stated_floor)
+string(STRIP "${stated_floor}" stated_floor)
+if(NOT floor GREATER_EQUAL stated_floor OR before GREATER floor_x1_5)
+  message(FATAL_ERROR "the error's floor ${floor}% (stated stress error alone ${stated_floor}%) against the error ${before}%")
+endif()
 # A second start on the same --out without --resume is refused (the history is never overwritten).
 execute_process(COMMAND ${VERIFY} --suite measured --quick --data ${OUT}/plain --out ${OUT}/loop
                 RESULT_VARIABLE rc ERROR_VARIABLE err)

@@ -133,6 +133,34 @@ TEST(CurveResidual, StrainErrorEntersThroughTheSlopeAndModelScatterAddsToTheVari
   EXPECT_NEAR(m.segment[3].sd, std::sqrt(u_s * u_s + 16e12), 1e-3);
 }
 
+
+// The error floor a right model leaves (noise_rms): on a straight rise it is the point's sd in
+// closed form, sqrt(u_s^2 + (E u_e)^2 + model variance); a computed curve that is right but for
+// noise of that sd leaves an rms at the floor (2000 points: the rms's own sd ~1.6%); one that is
+// also 3 sd off everywhere leaves sqrt(1 + 9) times it, which is what an added effect can cut.
+TEST(CurveResidual, NoiseFloorIsWhatARightModelLeavesAndAnOffsetRisesAboveIt) {
+  const double E = 50e9, u_s = 2e6, u_e = 2e-5, q_peak = 200e6;
+  const Curve c = linear_curve(E, q_peak, 0.0, 2000);
+  const std::vector<double> model_var(c.strain.size(), 1e12);
+  const double sd = std::sqrt(u_s * u_s + E * E * u_e * u_e + 1e12);
+  const CurveResidual exact = curve_residual(c, c, 0.0, {u_s, u_e, model_var, 0.0, 0.0, {}});
+  // To 2e-4: the last ten points before the peak see a slope read over the peak (the strain's error
+  // window spans ten rows), lower than E.
+  EXPECT_NEAR(exact.noise_rms, sd, 2e-4 * sd);
+  EXPECT_NEAR(exact.noise_rms_relative, sd / q_peak, 2e-4 * sd / q_peak);
+  dem::Random rng(11);
+  Curve noisy = c, off = c;
+  for (std::size_t i = 0; i < c.sigma_1.size(); ++i) {
+    const double n = sd * rng.normal();
+    noisy.sigma_1[i] += n;
+    off.sigma_1[i] += n + 3.0 * sd;
+  }
+  // The peak of a noisy curve moves: compare the points before the computed curve's peak row.
+  const CurveResidual r = curve_residual(noisy, c, 0.0, {u_s, u_e, model_var, 0.0, 0.0, {}});
+  EXPECT_NEAR(r.rms / r.noise_rms, 1.0, 0.05);
+  const CurveResidual o = curve_residual(off, c, 0.0, {u_s, u_e, model_var, 0.0, 0.0, {}});
+  EXPECT_NEAR(o.rms / o.noise_rms, std::sqrt(10.0), 0.05 * std::sqrt(10.0));
+}
 TEST(CurveResidual, RefusesWhatItCannotCompare) {
   const Curve c = linear_curve(50e9, 200e6, 0.0, 10);
   Curve back = c;

@@ -134,6 +134,8 @@ CurveResidual curve_residual(const Curve& measured, const Curve& computed, doubl
   r.post_peak_points = static_cast<int>(measured.sigma_1.size() - i_peak - 1);
   r.rms = all.residual().rms;
   r.rms_relative = r.rms / r.measured_peak;
+  r.noise_rms = all.residual().sd;
+  r.noise_rms_relative = r.noise_rms / r.measured_peak;
   return r;
 }
 

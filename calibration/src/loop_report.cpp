@@ -68,6 +68,15 @@ double rms_percent(const LoopRun& r) {
   return 100.0 * std::sqrt(s / static_cast<double>(r.residual.size()));
 }
 
+// The same error a right model would leave, pooled the same way: what the stated errors and the
+// model's scatter (two specimens: the measured one and the computed one) make at these points. An
+// error cut is bounded by before / floor however right the added effect is.
+double floor_percent(const LoopRun& r) {
+  double s = 0.0;
+  for (const CurveResidual& c : r.residual) s += c.noise_rms_relative * c.noise_rms_relative;
+  return 100.0 * std::sqrt(s / static_cast<double>(r.residual.size()));
+}
+
 const CandidateFit* chosen_fit(const LoopOutcome& o) {
   // The attributed one, else the fit that left the least chi2 (the best partial candidate).
   const CandidateFit* best = nullptr;
@@ -94,7 +103,7 @@ json to_json(const LoopOutcome& o) {
                     {"strength_scale", f.strength_scale}, {"E_c_scale", f.E_scale}, {"bic", f.bic}, {"delta_bic", f.delta_bic},
                     {"null_chi2", f.null_chi2}, {"null_held_out_chi2", f.null_held_out_chi2},
                     {"held_out_better", f.held_out_better}, {"within_noise", f.within_noise}, {"accepted", f.accepted},
-                    {"own_scatter_chi2", f.own_scatter_chi2}, {"path_value_chi2_fit_tests", path}, {"run", run_json(f.run)}, {"rms_percent", rms_percent(f.run)}});
+                    {"own_scatter_chi2", f.own_scatter_chi2}, {"path_value_chi2_fit_tests", path}, {"run", run_json(f.run)}, {"rms_percent", rms_percent(f.run)}, {"floor_rms_percent", floor_percent(f.run)}});
   }
   json held = json::array();
   for (std::size_t i : o.held_out) held.push_back(i);
@@ -136,6 +145,8 @@ json to_json(const LoopOutcome& o) {
           {"held_out_tests", held},
           {"error_before_rms_percent", rms_percent(o.base)},
           {"error_after_rms_percent", after ? json(rms_percent(after->run)) : json()},
+          {"error_floor_before_rms_percent", floor_percent(o.base)},
+          {"error_floor_after_rms_percent", after ? json(floor_percent(after->run)) : json()},
           {"chi2_before", o.base.all.value},
           {"chi2_after", after ? json(after->run.all.value) : json()},
           {"runs", o.runs},
@@ -239,7 +250,15 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
      << f4(rms_percent(o.base)) << "%";
   if (o.verdict == "explained" && best) md << ", after " << f4(rms_percent(best->run)) << "% (" << o.effect << ")";
   else if (best) md << "; best candidate " << best->effect << " " << f4(rms_percent(best->run)) << "% (not attributed)";
-  md << "\n";
+  md << ".\n\nThe floor, what a right model would leave at the same points (the square root of their mean "
+        "variance: the stated errors and two specimens' scatter, as chi2 weighs them): before "
+     << f4(floor_percent(o.base)) << "%";
+  if (best) md << ", " << best->effect << " " << f4(floor_percent(best->run)) << "%";
+  if (rms_percent(o.base) > floor_percent(o.base))
+    md << ". No effect can cut the error below it: an added effect cuts it by at most about "
+       << f4(rms_percent(o.base) / floor_percent(o.base)) << "x here.\n";
+  else
+    md << ". The error is at its floor: nothing is left for an effect to explain.\n";
   // Poisson's ratio is a measured quantity the curves do not carry (no lateral strain): beside the
   // error, what each fit leaves of it (its term is in chi2 above).
   if (std::isfinite(data.laboratory.nu) && unconfined_gauge_nu(o.base)) {
