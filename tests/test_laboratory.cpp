@@ -314,3 +314,41 @@ TEST(Laboratory, BrazilianDiscSplitsAlongTheLoadedDiameter) {
   ASSERT_GE(before_peak, 5);
   EXPECT_GT(on_diameter, 0.7 * before_peak);
 }
+
+// dem/post_peak_stop.hpp on the case that found it (issue 13, stop 26): the measured-data loop's
+// fitted base of blind case 11 on the 300-sphere specimen (E_c 126.7 GPa, T 14.65 MPa, c 183.8
+// MPa, lambda 1.3, phi 68 deg), realizations with the strengths x (1 + k 1e-4). A burst at ~9 MPa
+// and 0.08% strain dips to 70% of that early maximum and recovers; stopping at the first row below
+// it (span 0, the rule before) ends most realizations there, loaded on they peak at 32-39 MPa.
+// With a span of 2e-4 every realization reaches its true peak.
+TEST(Uniaxial, AnEarlyBurstOfAWeakSpecimenDoesNotEndTheTest) {
+  int early = 0;
+  for (int k = 1; k <= 4; ++k) {
+    Parameters p = small_specimen();
+    p.contact.E_c = 126.65243203568838e9;
+    p.contact.interaction_range = 1.3;
+    p.contact.friction_angle = 68.0 * M_PI / 180.0;
+    p.contact.ks_kn = 0.085;
+    p.contact.tensile_strength = 14.650967834189819e6 * (1.0 + 1e-4 * k);
+    p.contact.cohesion = 183.77968423588982e6 * (1.0 + 1e-4 * k);
+    p.test.max_strain = 0.006;
+    for (const double span : {0.0, 2e-4}) {
+      Parameters q = p;
+      q.test.stop_strain_span = span;
+      auto sim = make_bonded_simulation(packing(), q);
+      const TestResult r = run_laboratory_test(*sim, q);
+      std::printf("k %d, span %.1e: peak %.2f MPa at strain %.5f (%s)\n", k, span, r.axial.macro.peak_stress * 1e-6,
+                  r.axial.macro.strain_at_peak, r.stop_reason.c_str());
+      if (span == 0.0) {
+        early += r.axial.macro.peak_stress < 15e6;
+      } else {
+        EXPECT_EQ(r.stop_reason, "post_peak");
+        EXPECT_GT(r.axial.macro.peak_stress, 25e6) << "realization " << k << " stopped before its peak";
+        EXPECT_GT(r.axial.macro.strain_at_peak, 0.0015);
+      }
+    }
+  }
+  // If none of the four stops early with span 0, this specimen no longer shows the burst (the
+  // engine's arithmetic changed the realizations): the test then checks nothing, so it says so.
+  EXPECT_GT(early, 0) << "no realization shows the early burst any more: choose another case";
+}

@@ -68,9 +68,10 @@ double rms_percent(const LoopRun& r) {
   return 100.0 * std::sqrt(s / static_cast<double>(r.residual.size()));
 }
 
-// The same error a right model would leave, pooled the same way: what the stated errors and the
-// model's scatter (two specimens: the measured one and the computed one) make at these points. An
-// error cut is bounded by before / floor however right the added effect is.
+// The same error a right model is expected to leave, pooled the same way: what the stated errors
+// and the model's scatter (two specimens: the measured one and the computed one) make at these
+// points, chi2's noise. A cut beyond before / floor is noise, not the effect (a dataset made on the
+// model's own packing shares a specimen with it and can read below the floor).
 double floor_percent(const LoopRun& r) {
   double s = 0.0;
   for (const CurveResidual& c : r.residual) s += c.noise_rms_relative * c.noise_rms_relative;
@@ -255,10 +256,11 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
      << f4(floor_percent(o.base)) << "%";
   if (best) md << ", " << best->effect << " " << f4(floor_percent(best->run)) << "%";
   if (rms_percent(o.base) > floor_percent(o.base))
-    md << ". No effect can cut the error below it: an added effect cuts it by at most about "
-       << f4(rms_percent(o.base) / floor_percent(o.base)) << "x here.\n";
+    md << ". An error at or below it is noise: a cut to the floor is " << f4(rms_percent(o.base) / floor_percent(o.base))
+       << "x here, and an effect earns no credit beyond it (a dataset made on the model's own packing can read below "
+          "it: its specimen is one of the model's).\n";
   else
-    md << ". The error is at its floor: nothing is left for an effect to explain.\n";
+    md << ". The error is at or below its floor: nothing is left for an effect to explain.\n";
   // Poisson's ratio is a measured quantity the curves do not carry (no lateral strain): beside the
   // error, what each fit leaves of it (its term is in chi2 above).
   if (std::isfinite(data.laboratory.nu) && unconfined_gauge_nu(o.base)) {

@@ -216,6 +216,8 @@ const std::vector<Key>& keys() {
         "stop at this axial strain"));
     k.push_back(real_key("test.stop_stress_fraction", 0, 1, false, 1.0, [](Parameters& p) -> double& { return p.test.stop_stress_fraction; },
         "stop once the stress falls below this fraction of the peak"));
+    k.push_back(real_key("test.stop_strain_span", 0, 0.1, false, 1.0, [](Parameters& p) -> double& { return p.test.stop_strain_span; },
+        "axial strain over which the stress must stay below test.stop_stress_fraction of the peak before a compression test stops (0: at once; a weak specimen's early bursts recover)"));
     k.push_back(choice_key<LoadingMode>("test.loading", {{"velocity", LoadingMode::velocity}, {"incremental", LoadingMode::incremental}},
         [](Parameters& p) -> LoadingMode& { return p.test.loading; },
         "axial loading: constant platen velocity, or displacement increments held to platen balance (Sec. 3.2)"));

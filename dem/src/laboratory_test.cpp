@@ -1,4 +1,5 @@
 #include "dem/laboratory_test.hpp"
+#include "dem/post_peak_stop.hpp"
 
 #include "dem/effects.hpp"
 
@@ -53,6 +54,7 @@ void progress_io(IO& io, P& g) {
   io.value(g.peak);
   io.value(g.strain_at_peak);
   io.value(g.love_at_peak);
+  io.value(g.below_stop_fraction_since);
   io.value(g.bonds0);
   io.value(g.failures0);
   io.values(g.curve);
@@ -228,11 +230,16 @@ void LaboratoryTest::load_axially(TestObserver* observer) {
       g.peak = stress;
       g.strain_at_peak = strain;
       g.love_at_peak = sign * row.love_axial_stress;
+      g.below_stop_fraction_since = -1.0;  // a new peak: any earlier drop is history
     }
-    // A stress drop counts as post-peak only once the specimen is damaged: the stress wave of
-    // the first steps can dip below an early, tiny maximum.
-    if (stop.empty() && broken >= ci_threshold && strain > g.strain_at_peak &&
-        stress - pressure < p_.test.stop_stress_fraction * (g.peak - pressure))
+    // A stress drop counts as post-peak only once the specimen is damaged (the stress wave of
+    // the first steps can dip below an early, tiny maximum) and, in compression, only if it stays
+    // down (a weak specimen's early bursts recover): dem/post_peak_stop.hpp. A tensile test's
+    // first drop is its failure: a split disc's halves carry load again when the platens crush
+    // them, a higher maximum that is not the Brazilian strength.
+    if (stop.empty() && strain > g.strain_at_peak &&
+        passed_peak(strain, stress - pressure, g.peak - pressure, broken >= ci_threshold, p_.test.stop_stress_fraction,
+                    compressive ? p_.test.stop_strain_span : 0.0, g.below_stop_fraction_since))
       stop = "post_peak";
     if (observer) {
       observer->on_sample(sim_, row, std::min(1.0, strain / p_.test.max_strain));

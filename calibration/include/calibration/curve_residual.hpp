@@ -65,9 +65,9 @@ struct CurveResidual {
   double measured_peak = 0.0, computed_peak = 0.0;  // Pa, sigma_1
   // Root-mean-square over every compared pre-peak point (Pa), and relative to the measured peak.
   double rms = 0.0, rms_relative = 0.0;
-  // The rms a right model would leave over the same points: the square root of their mean variance
-  // (the stated errors and the model's scatter, as chi2 weighs them; Pa, and relative to the
-  // measured peak). An rms at this floor is a chi2 of one per point: below it nothing is resolved.
+  // The rms a right model is expected to leave over the same points: the square root of their mean
+  // variance (the stated errors and the model's scatter, as chi2 weighs them; Pa, and relative to
+  // the measured peak). An rms at this floor is a chi2 of one per point: below it nothing is resolved.
   double noise_rms = 0.0, noise_rms_relative = 0.0;
   // Lateral strain (toe, linear, pre_peak by CurveSegment; points 0 where the dataset has none):
   // mean, rms and sd in strain, and the rms over every compared pre-peak point.

@@ -20,10 +20,11 @@
 // over the central half of the height (dem/measurement.hpp: AxialGauge, what a laboratory's LVDTs
 // between rings on the specimen read); lateral strain: radial displacements of the lateral boundary
 // spheres over their own radial positions, of all of them and of those between the gauge planes
-// (a mid-height circumferential gauge). Axial loading stops at
-// test.max_strain, or once the stress has fallen below test.stop_stress_fraction of its peak after
-// the specimen is damaged. The average stress tensor of the assembly (Love-Weber, from the contact
-// forces) is sampled beside the platen stress.
+// (a mid-height circumferential gauge). Axial loading stops at test.max_strain, or once the
+// stress has fallen below test.stop_stress_fraction of its peak after the specimen is damaged
+// (and, in compression, stayed there over test.stop_strain_span: dem/post_peak_stop.hpp). The
+// average stress tensor of the assembly (Love-Weber, from the contact forces) is sampled beside
+// the platen stress.
 #pragma once
 
 #include "dem/axial_loading.hpp"
@@ -130,6 +131,7 @@ public:
     std::int64_t step0 = 0;
     double h0 = 0.0;               // m, height at the start of the stage
     double next_frame = 0.0, peak = 0.0, strain_at_peak = 0.0, love_at_peak = 0.0;
+    double below_stop_fraction_since = -1.0;  // dem/post_peak_stop.hpp
     std::int64_t bonds0 = 0, failures0 = 0;
     std::vector<StressStrainPoint> curve;
   };
