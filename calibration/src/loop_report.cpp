@@ -60,23 +60,22 @@ std::string f4(double v) {
   return os.str();
 }
 
-// The error a reader compares before and after: the rms of the pre-peak residual over all tests,
-// relative to the measured peaks (percent).
-double rms_percent(const LoopRun& r) {
+// Pooled over the tests: the root of the mean square of one relative figure per test, in percent.
+double pooled_percent(const LoopRun& r, double CurveResidual::*relative) {
   double s = 0.0;
-  for (const CurveResidual& c : r.residual) s += c.rms_relative * c.rms_relative;
+  for (const CurveResidual& c : r.residual) s += c.*relative * c.*relative;
   return 100.0 * std::sqrt(s / static_cast<double>(r.residual.size()));
 }
+
+// The error a reader compares before and after: the rms of the pre-peak residual over all tests,
+// relative to the measured peaks (percent).
+double rms_percent(const LoopRun& r) { return pooled_percent(r, &CurveResidual::rms_relative); }
 
 // The same error a right model is expected to leave, pooled the same way: what the stated errors
 // and the model's scatter (two specimens: the measured one and the computed one) make at these
 // points, chi2's noise. A cut beyond before / floor is noise, not the effect (a dataset made on the
 // model's own packing shares a specimen with it and can read below the floor).
-double floor_percent(const LoopRun& r) {
-  double s = 0.0;
-  for (const CurveResidual& c : r.residual) s += c.noise_rms_relative * c.noise_rms_relative;
-  return 100.0 * std::sqrt(s / static_cast<double>(r.residual.size()));
-}
+double floor_percent(const LoopRun& r) { return pooled_percent(r, &CurveResidual::noise_rms_relative); }
 
 const CandidateFit* chosen_fit(const LoopOutcome& o) {
   // The attributed one, else the fit that left the least chi2 (the best partial candidate).
