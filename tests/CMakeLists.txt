@@ -16,7 +16,7 @@ add_executable(integration_tests test_uniaxial.cpp test_laboratory.cpp test_chec
 target_link_libraries(integration_tests PRIVATE dem_io verification calibration GTest::gtest_main)
 gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow.*"
                      PROPERTIES LABELS integration ENVIRONMENT "${test_env}")
-# Suites named *Slow (the measured-data loop's further blind cases, 10-20 min each): label slow,
+# Suites named *Slow (the measured-data loop's blind cases, 10-20 min each): label slow,
 # left out of scripts/run-tests.sh (the suite stays under 20 min); `ctest --test-dir build -L slow`.
 gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow.*" TEST_LIST integration_slow_tests
                      PROPERTIES LABELS slow TIMEOUT 3600 ENVIRONMENT "${test_env}")

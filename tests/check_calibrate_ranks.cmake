@@ -1,8 +1,9 @@
 # A small calibration (quick specimen, a 2-confinement target the model made itself; the elastic
 # stage, then 3 envelopes of the controls start) run once as one process with 2 threads and once
 # under mpirun with 2 ranks of one thread each: elastic.json and history.jsonl must be the same,
-# wall-clock fields aside.
-set(common --quick --stage all --budget 3 --start-design 2 --batch 1 --tolerance 0)
+# wall-clock fields aside. The tests end at 0.5% axial strain: agreement bit for bit needs no peaks
+# (to 3%, calibrate's default for envelope points, this took 290 s of the suite's 20 min).
+set(common --quick --stage all --budget 3 --start-design 2 --batch 1 --tolerance 0 --set test.max_strain=0.005)
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${CALIBRATE} --make-target ${OUT}/target --quick --pressures-MPa 0,5 --out ${OUT}/make --jobs 2
                 RESULT_VARIABLE rc ERROR_VARIABLE err)

@@ -111,11 +111,20 @@ void check_resume(const StrengthCalibrationSettings& s) {
 
 }  // namespace
 
-TEST(CalibrationRun, ResumedCalibrationGivesTheUninterruptedHistory) { check_resume(small_calibration()); }
+namespace {
+// A replay bit for bit needs no peaks: the tests end at 0.3% axial strain, before most of them.
+StrengthCalibrationSettings short_calibration() {
+  StrengthCalibrationSettings s = small_calibration();
+  s.base.test.max_strain = 0.003;
+  return s;
+}
+}  // namespace
+
+TEST(CalibrationRun, ResumedCalibrationGivesTheUninterruptedHistory) { check_resume(short_calibration()); }
 
 // The NLopt baseline (DIRECT-L) resumes the same way: it is replayed on the history's values.
 TEST(CalibrationRun, ResumedNloptBaselineGivesTheUninterruptedHistory) {
-  StrengthCalibrationSettings s = small_calibration();
+  StrengthCalibrationSettings s = short_calibration();
   s.optimizer = "direct-l";
   s.budget = 3;
   check_resume(s);

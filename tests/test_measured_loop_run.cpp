@@ -49,7 +49,9 @@ double error_after(const LoopOutcome& o) { return to_json(o)["error_after_rms_pe
 // recover the ratio within two of the sd it states, that sd below 20% of the ratio (an informative
 // recovery), and cut the pre-peak error at least 3x (measured: see the note; stop 25, with the
 // laboratory nu scored, 0.554 +- 0.054, 30.3 -> 3.5%).
-TEST(MeasuredLoop, NamesAPlantedMachineComplianceRecoversItAndCutsTheError) {
+// 25 model runs, 10.4 min alone on 2 cores and over the 15-min limit beside the rest of the suite
+// (CI of stop 26): label `slow` with the other blind cases (`ctest --test-dir build -L slow`).
+TEST(MeasuredLoopSlow, NamesAPlantedMachineComplianceRecoversItAndCutsTheError) {
   const Blind b;
   const LoopOutcome o = b.loop(b.make("machine_compliance", 0.5), "compliance");
   ASSERT_EQ(o.verdict, "explained");
