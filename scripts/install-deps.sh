@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libnlopt-dev openmpi-bin libopenmpi-dev
-  libdeal.ii-dev petsc-dev libvtk9-dev
+  libdeal.ii-dev petsc-dev libvtk9-dev libboost-math-dev
 )
 missing=()
 for p in "${packages[@]}"; do

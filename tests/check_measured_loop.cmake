@@ -58,9 +58,9 @@ endif()
 if(NOT CMAKE_MATCH_1 STREQUAL CMAKE_MATCH_2)
   message(FATAL_ERROR "laboratory nu ${CMAKE_MATCH_1} against the base's ${CMAKE_MATCH_2} on a dataset the base made")
 endif()
-# It is a term of chi2, read over the model's scatter of the gauge nu: 0 sd here (the same run; the
-# dataset keeps 10 digits, so at most ~1e-10 sd).
-if(NOT report MATCHES "gauge nu [0-9.e-]+: (-?[0-9.e+-]+) sd \\(one term of chi2")
+# It is a term of chi2, read over the model's scatter of the gauge nu as a normal score: 0 here
+# (the same run; the dataset keeps 10 digits, so at most ~1e-10).
+if(NOT report MATCHES "gauge nu [0-9.e-]+: (-?[0-9.e+-]+) \\(normal score over the realizations' sd; one term of chi2")
   message(FATAL_ERROR "report.md does not score the laboratory nu as a term of chi2")
 endif()
 set(nu_z ${CMAKE_MATCH_1})  # (the next MATCHES resets CMAKE_MATCH_1)

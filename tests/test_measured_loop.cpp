@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 using namespace calibration;
 
@@ -288,6 +289,35 @@ TEST(ModulusEvidence, LaboratoryPoissonRatioIsReadOverBothSpecimensScatter) {
   EXPECT_TRUE(std::isnan(laboratory_poisson_z(0.26, 0.22, 0.0, 2.0)));   // no scatter measured
 }
 
+// A reading over a sd estimated with few degrees of freedom is a Student t: its normal score has
+// the t's tail probability (the tables' 95% points: 2.353 at 3 dof and 12.706 at 1 dof two-sided,
+// 1.645 and 1.960 in the normal), keeps its sign, and is t itself with the sd known. Drawn as four
+// realizations give it (3 dof), its square averages 1, a chi-square term of one degree of freedom,
+// where t's own square averages 3 (nu / (nu - 2)) and once in a hundred draws exceeds 34.
+TEST(ModulusEvidence, ReadingOverAFewRealizationsSdCountsAsItsNormalScore) {
+  EXPECT_NEAR(normal_score_of_t(2.353363, 3.0), 1.644854, 1e-5);
+  EXPECT_NEAR(normal_score_of_t(-12.7062, 1.0), -1.959964, 1e-5);
+  EXPECT_EQ(normal_score_of_t(3.7, INFINITY), 3.7);
+  EXPECT_NEAR(normal_score_of_t(3.7, 1e7), 3.7, 1e-5);
+  EXPECT_EQ(normal_score_of_t(0.0, 3.0), 0.0);
+  EXPECT_GT(normal_score_of_t(1e200, 3.0), 30.0);  // the floor of the tail: finite
+  EXPECT_TRUE(std::isnan(normal_score_of_t(NAN, 3.0)));
+  EXPECT_TRUE(std::isnan(normal_score_of_t(1.0, 0.5)));  // no sd from one realization
+  std::mt19937_64 rng(7);
+  std::student_t_distribution<double> t3(3.0);
+  double z2 = 0.0, t2_above = 0.0;
+  const int n = 40000;
+  for (int i = 0; i < n; ++i) {
+    const double t = t3(rng);
+    const double z = normal_score_of_t(t, 3.0);
+    EXPECT_LE(std::abs(z), std::abs(t));
+    z2 += z * z;
+    t2_above += t * t > 34.0 ? 1.0 : 0.0;
+  }
+  EXPECT_NEAR(z2 / n, 1.0, 0.03);  // sd of the mean of a chi-square(1): sqrt(2 / n) = 0.007
+  EXPECT_NEAR(t2_above / n, 0.01, 0.002);
+}
+
 // The add step's search brackets the least chi2 before it refines it: on chi2 = 100 (u - 0.3)^2
 // from u = 0 and 0.2 it steps outward by the distance to the next (0.2); with the minimum
 // bracketed the parabola's vertex is 0.3 exactly, then the middles beside the best, the wider side
@@ -315,6 +345,33 @@ TEST(NextSearchValues, BracketsThenTakesTheParabolasVertex) {
   next = next_search_values({{0.3, 2.0}, {0.5, 1.0}}, 0.0, 0.6, 0.03);
   EXPECT_NEAR(next[0], 0.6, 1e-12);
   EXPECT_THROW(next_search_values({}, 0.0, 1.0, 0.1), std::invalid_argument);
+}
+
+// chi2 is noisy: a neighbour of the least whose chi2 stands less than the wall above it closes
+// nothing, and the search steps outward past it (the blind compliance case of stop 27: the probe
+// 0.3 at 61.9, 0.38 at 79.5, the base's chi2 sd 15: with a wall of 30 the next value is 0.57, past
+// the planted 0.5, where a wall of 0 refined between 0.23 and 0.38). A value standing above the
+// wall anywhere on a side closes it; both sides open: towards the lower neighbour.
+TEST(NextSearchValues, ANeighbourWithinTheNoiseOfTheLeastIsNoWall) {
+  const std::vector<std::pair<double, double>> tried{{0.0, 212.4}, {0.3, 61.9}, {0.38, 79.5}};
+  std::vector<double> next = next_search_values(tried, 0.0, 1.0, 0.05, 30.0);
+  ASSERT_EQ(next.size(), 1u);
+  EXPECT_NEAR(next[0], 0.38 + 0.19, 1e-12);  // half the span tried
+  next = next_search_values(tried, 0.0, 1.0, 0.05, 0.0);
+  ASSERT_EQ(next.size(), 3u);  // bracketed: the vertex (0.28) and the two middles
+  EXPECT_NEAR(next[1], 0.15, 1e-12);
+  EXPECT_NEAR(next[2], 0.34, 1e-12);
+  next = next_search_values({{0.2, 10.0}, {0.3, 5.0}, {0.4, 8.0}}, 0.0, 1.0, 0.05, 10.0);
+  ASSERT_EQ(next.size(), 1u);
+  EXPECT_NEAR(next[0], 0.5, 1e-12);  // both open; 8 < 10 above
+  next = next_search_values({{0.1, 50.0}, {0.2, 10.0}, {0.3, 5.0}, {0.4, 8.0}, {0.6, 40.0}}, 0.0, 1.0, 0.05, 10.0);
+  ASSERT_EQ(next.size(), 3u);  // closed by 0.1 and 0.6: refined beside the least
+  EXPECT_NEAR(next[1], 0.35, 1e-12);
+  EXPECT_NEAR(next[2], 0.25, 1e-12);
+  // An open side at the range's bound is closed by it.
+  next = next_search_values({{0.0, 9.0}, {0.5, 5.0}, {1.0, 6.0}}, 0.0, 1.0, 0.05, 10.0);
+  ASSERT_EQ(next.size(), 3u);
+  EXPECT_THROW(next_search_values(tried, 0.0, 1.0, 0.05, -1.0), std::invalid_argument);
 }
 
 // The sd of a searched value, on a noisy parabola chi2 = C/2 (u - u0)^2 + noise, searched as the

@@ -214,10 +214,10 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
     }
   }
   if (std::isfinite(o.base.lab_modulus_z))
-    md << "\nLaboratory E against the unconfined test's gauge E: " << f4(o.base.lab_modulus_z) << " sd (one term of chi2).\n";
+    md << "\nLaboratory E against the unconfined test's gauge E: " << f4(o.base.lab_modulus_z) << " (normal score over the realizations' sd; one term of chi2).\n";
   if (std::isfinite(o.base.lab_poisson_z))
     md << "\nLaboratory nu " << f4(data.laboratory.nu) << " against the unconfined test's gauge nu " << f4(o.base.points.front().nu_gauge)
-       << ": " << f4(o.base.lab_poisson_z) << " sd (one term of chi2; no rescale of the base moves nu).\n";
+       << ": " << f4(o.base.lab_poisson_z) << " (normal score over the realizations' sd; one term of chi2; no rescale of the base moves nu).\n";
   md << "\nchi2 " << f4(o.base.all.value) << " over " << o.base.all.segments << " segments; its 95% point for noise alone "
      << f4(o.chi2_95) << ": the residual is " << (o.significant ? "significant" : "within the noise") << ".\n\n";
   if (!o.ranking.empty()) {

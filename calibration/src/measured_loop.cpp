@@ -238,6 +238,8 @@ private:
     ModelScatter curves;
     double gauge_log_var = NAN, curve_log_var = NAN;  // of ln E: the unconfined gauge E, a curve's slope
     double gauge_nu_var = NAN;                         // of the unconfined gauge nu
+    // The degrees of freedom of the two gauge variances (the realizations that read one, less 1).
+    double gauge_log_dof = NAN, gauge_nu_dof = NAN;
   };
 
   void score(LoopRun& r) const { score(r, noise_); }
@@ -269,13 +271,19 @@ private:
     };
     // The laboratory E: its reading against the gauge E over its sd, the two specimens' scatter
     // (modulus_evidence.hpp). (A run whose gauge read no modulus, E_gauge NaN or 0, has no such term.)
+    // Each as its normal score: its sd is the realizations', of few degrees of freedom
+    // (normal_score_of_t).
     r.lab_modulus_z = NAN;
     const double E_gauge = r.points.front().E_gauge;
     if (E_from_gauge_ && std::isfinite(noise.gauge_log_var) && noise.gauge_log_var > 0.0 && std::isfinite(E_gauge) && E_gauge > 0.0)
-      r.lab_modulus_z = std::log(o_.E_target / E_gauge) / std::sqrt(specimens_in_residual * noise.gauge_log_var);
+      r.lab_modulus_z = normal_score_of_t(std::log(o_.E_target / E_gauge) / std::sqrt(specimens_in_residual * noise.gauge_log_var),
+                                          noise.gauge_log_dof);
     add_term(r.lab_modulus_z);
     // So is the laboratory nu, which no rescale of the base moves (modulus_evidence.hpp).
-    r.lab_poisson_z = nu_from_gauge_ ? laboratory_poisson_z(d_.laboratory.nu, unconfined_gauge_nu(r).value_or(NAN), noise.gauge_nu_var, specimens_in_residual) : NAN;
+    r.lab_poisson_z = nu_from_gauge_ ? normal_score_of_t(laboratory_poisson_z(d_.laboratory.nu, unconfined_gauge_nu(r).value_or(NAN),
+                                                                              noise.gauge_nu_var, specimens_in_residual),
+                                                         noise.gauge_nu_dof)
+                                     : NAN;
     add_term(r.lab_poisson_z);
   }
 
@@ -321,6 +329,8 @@ private:
     }
     n.gauge_log_var = E_from_gauge_ ? log_variance(gauge) : NAN;
     n.gauge_nu_var = nu_from_gauge_ ? poisson_ratio_variance(nu) : NAN;
+    n.gauge_log_dof = static_cast<double>(std::count_if(gauge.begin(), gauge.end(), [](double e) { return std::isfinite(e) && e > 0.0; })) - 1.0;
+    n.gauge_nu_dof = static_cast<double>(std::count_if(nu.begin(), nu.end(), [](double v) { return std::isfinite(v); })) - 1.0;
     double v = 0.0;
     int tests = 0;
     for (std::size_t k = 0; k < scored_.size(); ++k) {
@@ -565,6 +575,9 @@ private:
       tried.push_back({u, r.fit.value, scale, std::move(r)});
       return true;
     };
+    // The search's wall height: twice chi2's scatter between the base's realizations.
+    const double chi2_sd = chi2_scatter_sd(realizations_, noise_);
+    const double wall = std::isfinite(chi2_sd) ? 2.0 * chi2_sd : 0.0;
     // First value: where the trace's projection puts it (amplitude a of the probe's signature,
     // linear in the parameter for a first guess); then next_search_values.
     const double a = std::max(sc.projection.amplitude, 0.05);
@@ -573,7 +586,7 @@ private:
     for (int k = 1; k < s_.fit_evaluations; ++k) {
       std::vector<std::pair<double, double>> points;
       for (const Tried& t : tried) points.emplace_back(t.u, t.chi2);
-      const std::vector<double> next = next_search_values(points, ulo, uhi, min_step);
+      const std::vector<double> next = next_search_values(points, ulo, uhi, min_step, wall);
       bool done = false;
       for (double u : next)
         if (try_u(u)) {
@@ -595,7 +608,7 @@ private:
       f.search.emplace_back(t.u, t.chi2);
     }
     std::sort(f.path.begin(), f.path.end());
-    set_sigma(f, chi2_scatter_sd(realizations_, noise_));  // the base's scatter until its own is measured
+    set_sigma(f, chi2_sd);  // the base's scatter until its own is measured
     return f;
   }
 
@@ -634,11 +647,20 @@ private:
     // The same for the gauge nu. A term the base's chi2 has, its own has (the base's variance where
     // its own realizations read too few), and none the base's has not: the same segments, the
     // same 95% point.
-    const auto pooled = [](double own_var, double base_var) {
-      return std::isfinite(base_var) ? (std::isfinite(own_var) ? 0.5 * (own_var + base_var) : base_var) : NAN;
+    // Pooled, the two estimates' degrees of freedom add up.
+    const auto pool = [](double& var, double& dof, double base_var, double base_dof) {
+      if (!std::isfinite(base_var)) {
+        var = dof = NAN;
+      } else if (std::isfinite(var)) {
+        var = 0.5 * (var + base_var);
+        dof += base_dof;
+      } else {
+        var = base_var;
+        dof = base_dof;
+      }
     };
-    own.gauge_log_var = pooled(own.gauge_log_var, noise_.gauge_log_var);
-    own.gauge_nu_var = pooled(own.gauge_nu_var, noise_.gauge_nu_var);
+    pool(own.gauge_log_var, own.gauge_log_dof, noise_.gauge_log_var, noise_.gauge_log_dof);
+    pool(own.gauge_nu_var, own.gauge_nu_dof, noise_.gauge_nu_var, noise_.gauge_nu_dof);
     f.own_scatter_chi2.clear();
     for (LoopRun& r : runs) {
       score(r, own);
@@ -705,28 +727,47 @@ private:
 }  // namespace
 
 std::vector<double> next_search_values(const std::vector<std::pair<double, double>>& tried, double ulo, double uhi,
-                                       double min_step) {
+                                       double min_step, double wall) {
   if (tried.empty()) throw std::invalid_argument("next_search_values: nothing tried");
+  if (!(wall >= 0.0)) throw std::invalid_argument("next_search_values: the wall height must be >= 0");
   std::vector<std::pair<double, double>> by_u = tried;
   std::sort(by_u.begin(), by_u.end());
   std::size_t ib = 0;
   for (std::size_t i = 1; i < by_u.size(); ++i)
     if (by_u[i].second < by_u[ib].second) ib = i;
-  const double ub = by_u[ib].first;
+  const double ub = by_u[ib].first, fb = by_u[ib].second;
   std::vector<double> next;
-  const bool at_low = ib == 0 && ub > ulo + 0.5 * min_step;
-  const bool at_high = ib + 1 == by_u.size() && ub < uhi - 0.5 * min_step;
   if (by_u.size() < 2) {
     next.push_back(ub + (ub - ulo > uhi - ub ? -1.0 : 1.0) * 0.25 * (uhi - ulo));
-  } else if (at_low || at_high) {
-    const double d = at_low ? by_u[1].first - ub : ub - by_u[ib - 1].first, span = by_u.back().first - by_u.front().first;
-    next.push_back(ub + (at_low ? -1.0 : 1.0) * std::max({d, min_step, 0.5 * span}));
+    for (double& u : next) u = std::clamp(u, ulo, uhi);
+    return next;
+  }
+  // A side is closed by a value whose chi2 stands `wall` above the least, or by the range's bound.
+  bool wall_low = false, wall_high = false;
+  for (std::size_t i = 0; i < by_u.size(); ++i)
+    if (by_u[i].second >= fb + wall && i != ib) (i < ib ? wall_low : wall_high) = true;
+  const double span = by_u.back().first - by_u.front().first;
+  const bool open_low = !wall_low && by_u.front().first > ulo + 0.5 * min_step;
+  const bool open_high = !wall_high && by_u.back().first < uhi - 0.5 * min_step;
+  if (open_low || open_high) {
+    // Outward beyond the last value tried on the open side (on both: towards the best's lower
+    // neighbour, where chi2 falls), by the larger of that value's distance to the next, min_step
+    // and half the span tried.
+    bool low = open_low;
+    if (open_low && open_high) {
+      const double f_below = ib > 0 ? by_u[ib - 1].second : INFINITY, f_above = ib + 1 < by_u.size() ? by_u[ib + 1].second : INFINITY;
+      low = f_below < f_above;
+    }
+    const std::size_t n = by_u.size();
+    const double end = low ? by_u.front().first : by_u.back().first;
+    const double d = low ? by_u[1].first - end : end - by_u[n - 2].first;
+    next.push_back(end + (low ? -1.0 : 1.0) * std::max({d, min_step, 0.5 * span}));
   } else {
     // Bracketed, or the best at a bound of the range with one neighbour (refined towards it).
     const double ul = ib > 0 ? by_u[ib - 1].first : ub, ur = ib + 1 < by_u.size() ? by_u[ib + 1].first : ub;
     if (ib > 0 && ib + 1 < by_u.size()) {
       const double x0 = ul, x1 = ub, x2 = ur;
-      const double f0 = by_u[ib - 1].second, f1 = by_u[ib].second, f2 = by_u[ib + 1].second;
+      const double f0 = by_u[ib - 1].second, f1 = fb, f2 = by_u[ib + 1].second;
       const double den = (x1 - x0) * (f1 - f2) - (x1 - x2) * (f1 - f0);
       const double num = (x1 - x0) * (x1 - x0) * (f1 - f2) - (x1 - x2) * (x1 - x2) * (f1 - f0);
       if (den != 0.0) {

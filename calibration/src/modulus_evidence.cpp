@@ -4,6 +4,10 @@
 #include "dem/measurement.hpp"
 
 #include <algorithm>
+#include <limits>
+
+#include <boost/math/distributions/normal.hpp>
+#include <boost/math/distributions/students_t.hpp>
 
 namespace calibration {
 
@@ -57,6 +61,15 @@ double poisson_ratio_variance(const std::vector<double>& nu) {
 double laboratory_poisson_z(double nu_lab, double nu, double variance, double specimens) {
   if (!(nu_lab > -1.0 && nu_lab < 0.5) || !std::isfinite(nu) || !(variance > 0.0) || !std::isfinite(variance)) return NAN;
   return (nu_lab - nu) / std::sqrt(specimens * variance);
+}
+
+double normal_score_of_t(double t, double dof) {
+  if (std::isnan(t) || !(dof >= 1.0)) return NAN;
+  if (std::isinf(dof) || std::isinf(t) || t == 0.0) return t;
+  // The upper tail of |t|, floored where the normal quantile is still finite (|z| <= 37.5).
+  const double tail = std::max(boost::math::cdf(boost::math::complement(boost::math::students_t(dof), std::abs(t))),
+                               std::numeric_limits<double>::min());
+  return std::copysign(boost::math::quantile(boost::math::complement(boost::math::normal(), tail)), t);
 }
 
 }  // namespace calibration

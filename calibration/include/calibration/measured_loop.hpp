@@ -183,8 +183,15 @@ struct LoopOutcome {
 // of a minimum extrapolates their noise); once bracketed, the vertex of the parabola through the
 // best and its two neighbours when it lies between them, then the middles of the wider and of the
 // narrower interval beside the best (at a bound of the range: the middle towards its neighbour).
+// A side of the best counts as closed only by a value whose chi2 stands `wall` above the least (or
+// by the range's bound): chi2 is itself noisy (sd s between realizations at one value), and a
+// neighbour within a few s of the least is no wall, so the search steps outward beyond the last
+// value on that side (both open: towards the lower neighbour). The loop passes 2 s. (Blind
+// compliance 0.5 with test.stop_strain_span 2e-4, stop 27: with wall 0 the search tried 0.38
+// (chi2 79.5), 0.23 and 0.26 around the probe 0.3 (61.9, its own realizations 62-128) and never
+// went past 0.38.) wall 0: any neighbour closes its side.
 std::vector<double> next_search_values(const std::vector<std::pair<double, double>>& tried, double ulo, double uhi,
-                                       double min_step);
+                                       double min_step, double wall = 0.0);
 
 // The 1-sd of the value a search chose (the least chi2 of `tried`, (u, chi2) as above), in u: the
 // curvature C of chi2 there, through the best and its neighbours on either side, read by Delta

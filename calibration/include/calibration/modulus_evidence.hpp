@@ -69,4 +69,14 @@ double poisson_ratio_variance(const std::vector<double>& nu);
 // is not finite (NaN: the gauge read no modulus), or the variance is unusable.
 double laboratory_poisson_z(double nu_lab, double nu, double variance, double specimens);
 
+// The normal score of a reading t over an sd that was estimated with `dof` degrees of freedom: the
+// standard normal deviate with t's tail probability under Student's t (the same sign). A laboratory
+// reading against the model's, over the sd its realizations gave, is t-distributed, not normal:
+// four realizations (3 degrees of freedom) put the sd below a third of the true one in one case of
+// ten (chi-square, 3 dof: P(s^2 < sigma^2 / 9) = 0.09), and then a reading an ordinary realization
+// gives weighs like a 10-sd miss. Its square is a chi-square variate of one degree of freedom, as
+// every other term of the loop's chi2 is, so chi2 keeps its 95% point. t itself for dof infinite;
+// NaN for t NaN or dof < 1.
+double normal_score_of_t(double t, double dof);
+
 }  // namespace calibration
