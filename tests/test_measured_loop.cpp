@@ -270,17 +270,19 @@ TEST(ModulusEvidence, SlopeOverTheWindowAndInverseVarianceMean) {
   EXPECT_NEAR(s.sd, std::sqrt(1.0 / (1 / 0.01 + 1 / 0.04)), 1e-12);
   EXPECT_EQ(combine_modulus_readings({}).log_step, 0.0);
   EXPECT_TRUE(std::isinf(combine_modulus_readings({{0.3, NAN}}).sd));
-  EXPECT_NEAR(log_variance({std::exp(1.0), std::exp(3.0), -1.0, NAN}), 2.0, 1e-12);
-  EXPECT_TRUE(std::isnan(log_variance({2.0})));
+  EXPECT_NEAR(log_moments({std::exp(1.0), std::exp(3.0), -1.0, NAN}).variance, 2.0, 1e-12);
+  EXPECT_EQ(log_moments({std::exp(1.0), std::exp(3.0), -1.0, NAN}).dof(), 1.0);  // the two usable readings
+  EXPECT_TRUE(std::isnan(log_moments({2.0}).variance));
 }
 
 // The laboratory nu's term: its difference from the gauge nu over the model's scatter counted for
 // both specimens. A dilating specimen's reading above 0.5 is a reading (the laboratory reads nu the
 // same way); NaN, a gauge that read no modulus, is none.
 TEST(ModulusEvidence, LaboratoryPoissonRatioIsReadOverBothSpecimensScatter) {
-  EXPECT_NEAR(poisson_ratio_variance({0.20, 0.30, NAN}), 0.005, 1e-15);
-  EXPECT_NEAR(poisson_ratio_variance({0.5, 0.7}), 0.02, 1e-15);
-  EXPECT_TRUE(std::isnan(poisson_ratio_variance({0.25, NAN})));
+  EXPECT_NEAR(poisson_ratio_moments({0.20, 0.30, NAN}).variance, 0.005, 1e-15);
+  EXPECT_EQ(poisson_ratio_moments({0.20, 0.30, NAN, 0.9}).dof(), 2.0);
+  EXPECT_NEAR(poisson_ratio_moments({0.5, 0.7}).variance, 0.02, 1e-15);
+  EXPECT_TRUE(std::isnan(poisson_ratio_moments({0.25, NAN}).variance));
   EXPECT_NEAR(laboratory_poisson_z(0.26, 0.22, 4e-4, 2.0), 0.04 / std::sqrt(8e-4), 1e-12);
   EXPECT_NEAR(laboratory_poisson_z(0.20, 0.25, 1e-4, 1.0), -5.0, 1e-12);
   EXPECT_NEAR(laboratory_poisson_z(0.26, 0.66, 0.02, 2.0), -2.0, 1e-12);  // a dilating specimen

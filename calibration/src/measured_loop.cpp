@@ -327,16 +327,17 @@ private:
       gauge.push_back(r.points.front().E_gauge);
       nu.push_back(unconfined_gauge_nu(r).value_or(NAN));
     }
-    n.gauge_log_var = E_from_gauge_ ? log_variance(gauge) : NAN;
-    n.gauge_nu_var = nu_from_gauge_ ? poisson_ratio_variance(nu) : NAN;
-    n.gauge_log_dof = static_cast<double>(std::count_if(gauge.begin(), gauge.end(), [](double e) { return std::isfinite(e) && e > 0.0; })) - 1.0;
-    n.gauge_nu_dof = static_cast<double>(std::count_if(nu.begin(), nu.end(), [](double v) { return std::isfinite(v); })) - 1.0;
+    const SampleMoments gauge_log = log_moments(gauge), gauge_nu = poisson_ratio_moments(nu);
+    n.gauge_log_var = E_from_gauge_ ? gauge_log.variance : NAN;
+    n.gauge_nu_var = nu_from_gauge_ ? gauge_nu.variance : NAN;
+    n.gauge_log_dof = gauge_log.dof();
+    n.gauge_nu_dof = gauge_nu.dof();
     double v = 0.0;
     int tests = 0;
     for (std::size_t k = 0; k < scored_.size(); ++k) {
       std::vector<double> E;
       for (const LoopRun& r : runs) E.push_back(model_curve_modulus(r, k));
-      const double vk = log_variance(E);
+      const double vk = log_moments(E).variance;
       if (std::isfinite(vk)) {
         v += vk;
         ++tests;
@@ -736,12 +737,9 @@ std::vector<double> next_search_values(const std::vector<std::pair<double, doubl
   for (std::size_t i = 1; i < by_u.size(); ++i)
     if (by_u[i].second < by_u[ib].second) ib = i;
   const double ub = by_u[ib].first, fb = by_u[ib].second;
+  // One value: a quarter of the range towards its farther bound.
+  if (by_u.size() < 2) return {std::clamp(ub + (ub - ulo > uhi - ub ? -1.0 : 1.0) * 0.25 * (uhi - ulo), ulo, uhi)};
   std::vector<double> next;
-  if (by_u.size() < 2) {
-    next.push_back(ub + (ub - ulo > uhi - ub ? -1.0 : 1.0) * 0.25 * (uhi - ulo));
-    for (double& u : next) u = std::clamp(u, ulo, uhi);
-    return next;
-  }
   // A side is closed by a value whose chi2 stands `wall` above the least, or by the range's bound.
   bool wall_low = false, wall_high = false;
   for (std::size_t i = 0; i < by_u.size(); ++i)

@@ -14,12 +14,12 @@ SampleMoments sample_moments(const std::vector<double>& v) {
       m += x;
       ++n;
     }
-  if (n < 2) return {};
+  if (n < 2) return {NAN, NAN, n};
   m /= n;
   double q = 0.0;
   for (double x : v)
     if (std::isfinite(x)) q += (x - m) * (x - m);
-  return {m, q / (n - 1)};
+  return {m, q / (n - 1), n};
 }
 
 ModelScatter pooled_model_scatter(const std::vector<Curve>& measured, const std::vector<double>& pressures,

@@ -44,18 +44,18 @@ ModulusStep combine_modulus_readings(const std::vector<ModulusReading>& readings
   return {wx_sum / w_sum, std::sqrt(1.0 / w_sum)};
 }
 
-double log_variance(const std::vector<double>& v) {
+SampleMoments log_moments(const std::vector<double>& v) {
   std::vector<double> l;
   for (double x : v)
     if (std::isfinite(x) && x > 0.0) l.push_back(std::log(x));
-  return sample_moments(l).variance;
+  return sample_moments(l);
 }
 
-double poisson_ratio_variance(const std::vector<double>& nu) {
+SampleMoments poisson_ratio_moments(const std::vector<double>& nu) {
   std::vector<double> v;
   for (double x : nu)
     if (std::isfinite(x)) v.push_back(x);
-  return sample_moments(v).variance;
+  return sample_moments(v);
 }
 
 double laboratory_poisson_z(double nu_lab, double nu, double variance, double specimens) {

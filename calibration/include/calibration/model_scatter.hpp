@@ -29,9 +29,12 @@ namespace calibration {
 // The measured curve and the computed one are two specimens.
 inline constexpr double specimens_in_residual = 2.0;
 
-// The sample mean and variance (n - 1) of the finite values of v; NaN when fewer than two.
+// The sample mean and variance (n - 1) of the finite values of v; NaN when fewer than two. `count`:
+// how many values they were taken over (the variance's degrees of freedom are count - 1).
 struct SampleMoments {
   double mean = NAN, variance = NAN;
+  int count = 0;
+  double dof() const { return count - 1.0; }
 };
 SampleMoments sample_moments(const std::vector<double>& v);
 

@@ -22,6 +22,8 @@
 // as one more observation.
 #pragma once
 
+#include "calibration/model_scatter.hpp"
+
 #include <cmath>
 #include <vector>
 
@@ -50,20 +52,20 @@ struct ModulusStep {
 };
 ModulusStep combine_modulus_readings(const std::vector<ModulusReading>& readings);
 
-// The sample variance of ln v over the finite positive values (NaN with fewer than two): the
+// The sample moments of ln v over the finite positive values (variance NaN with fewer than two): the
 // relative scatter of a modulus between realizations, symmetric for a quantity that is positive and
-// heavy-tailed.
-double log_variance(const std::vector<double>& v);
+// heavy-tailed; `count` is how many readings it rests on.
+SampleMoments log_moments(const std::vector<double>& v);
 
 // The laboratory Poisson's ratio against the model's: nu is independent of E_c and of the bond
 // strengths (Eqs. 7-8: it depends on K_s/K_n and the packing's structure alone), so no rescale of
 // the base moves it, and it enters the loop's chi2 as an observation the base must meet as it is.
 // Its scatter is the model's between realizations, of nu itself: the sample variance over the
-// finite readings (NaN with fewer than two). A reading is d(lateral) / d(axial strain) over the
+// finite readings (variance NaN with fewer than two; `count` of them). A reading is d(lateral) / d(axial strain) over the
 // window, as a laboratory reads it, and counts outside (-1, 0.5): a small specimen that cracks
 // before 40% of its peak dilates (0.56-0.99 on 300 spheres at the strengths of blind case03), a
 // difference from an elastic rock the residual must see, not drop.
-double poisson_ratio_variance(const std::vector<double>& nu);
+SampleMoments poisson_ratio_moments(const std::vector<double>& nu);
 // (nu_lab - nu) over the sd of that difference: the variance counted for both specimens, the
 // measured one and the computed one. NaN when the laboratory nu is outside (-1, 0.5), the reading
 // is not finite (NaN: the gauge read no modulus), or the variance is unusable.
