@@ -3,11 +3,14 @@
 #include "small_specimen.hpp"
 
 #include "calibration/deformability.hpp"
+#include "calibration/parameter_set.hpp"
 #include "calibration/strength_calibration.hpp"
 #include "dem/input.hpp"
+#include "verification/elastic_probe.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -130,19 +133,51 @@ TEST(CalibrationRun, ResumedNloptBaselineGivesTheUninterruptedHistory) {
   check_resume(s);
 }
 
+// The elastic probe of --quick (calibrate, make-dataset, the measured-data loop) measures past the
+// 300-sphere specimen's seating toe. Its rough ends seat over ~3e-3 of platen strain (loading with
+// unbreakable bonds: 0.05 MPa at 3e-4, tangent 19 / 44 / 79 / 82 GPa near 6e-4 / 1e-3 / 3e-3 /
+// 4e-3), so the default window, 3e-4 to 6e-4, read the seating: E 14.7 GPa, nu -0.0093 at the
+// paper's E_c and K_s/K_n (and compliance_reference_E with it), where the preset's window, 4e-3 to
+// 8e-3, reads 82.8 GPa, 0.220. It must read what a window twice as far on reads (linear: E within
+// 5%, nu within 0.02); with the default window it fails that by 82%.
+TEST(CalibrationRun, QuickPresetProbesPastTheSeatingToe) {
+  const dem::Parameters p = dem::read_parameters("", quick_specimen_overrides());
+  const dem::Particles& packing = test_support::small_packing();
+  const verification::ElasticProbeResult preset = verification::elastic_compression(packing, p);
+  dem::Parameters q = p;
+  q.test.probe_strain = 1.6e-2;
+  const verification::ElasticProbeResult further = verification::elastic_compression(packing, q);
+  std::printf("quick probe: window to %.3g: E %.4g GPa nu %.4f; to %.3g: E %.4g GPa nu %.4f\n", p.test.probe_strain,
+              preset.platen.E * 1e-9, preset.platen.nu, q.test.probe_strain, further.platen.E * 1e-9, further.platen.nu);
+  EXPECT_NEAR(preset.platen.E / further.platen.E, 1.0, 0.05);
+  EXPECT_NEAR(preset.platen.nu, further.platen.nu, 0.02);
+  EXPECT_GT(preset.platen.nu, 0.15);  // the default specimen's is 0.214 at K_s/K_n 0.085
+  EXPECT_EQ(preset.bonds_broken, 0);
+}
+
+namespace {
+// The small specimen with the elastic probe's window of --quick (the same 300 spheres), past the
+// seating toe of its rough ends (the test above).
+dem::Parameters probed_small_specimen() {
+  dem::Parameters p = test_support::small_specimen();
+  p.test.probe_strain = dem::read_parameters("", quick_specimen_overrides()).test.probe_strain;
+  return p;
+}
+}  // namespace
+
 // The elastic stage on the small packing against a target it made itself at known micro
 // parameters (E_c 60 GPa, K_s/K_n 0.3), started from the paper's (104.7 GPa, 0.085): the DEM re-run
 // at the inverted parameters gives the target's E within 3% and nu within 0.02 (the issue's
-// acceptance). On this loose 300-sphere packing (porosity 0.44) nu hardly depends on K_s/K_n
-// (-0.01 to -0.03 over [0, 1]; the default specimen: 0.37 to 0.13), so K_s/K_n is not identified
-// and E_c follows it; E rises with K_s/K_n as Eq. 7's form says.
+// acceptance); E rises with K_s/K_n as Eq. 7's form says. (Probed at the default window, in this
+// specimen's seating toe, nu read -0.01 to -0.03 over K_s/K_n in [0, 1] and K_s/K_n was not
+// identified; past the toe it reads 0.25 to 0.03, the default specimen's trend.)
 TEST(CalibrationRun, ElasticStageMeetsAKnownTarget) {
-  dem::Parameters known = test_support::small_specimen();
+  dem::Parameters known = probed_small_specimen();
   known.contact.E_c = 60e9;
   known.contact.ks_kn = 0.3;
   const ElasticPoint target = elastic_sweep(test_support::small_packing(), known, {{60e9, 0.3}}, 2).front();
   const DeformabilityOutcome d =
-      calibrate_deformability(test_support::small_packing(), test_support::small_specimen(), target.E, target.nu, 2);
+      calibrate_deformability(test_support::small_packing(), probed_small_specimen(), target.E, target.nu, 2);
   EXPECT_EQ(d.sweep.size(), liao_alpha_grid().size());
   EXPECT_NEAR(d.check.E / target.E, 1.0, 0.03);
   EXPECT_NEAR(d.check.nu, target.nu, 0.02);
@@ -155,7 +190,7 @@ TEST(CalibrationRun, ElasticStageMeetsAKnownTarget) {
 // K_s/K_n is held at 0 (the end with the highest nu), E is still met, and the structure's levers
 // are measured: a larger interaction range bonds more pairs (higher coordination).
 TEST(CalibrationRun, ElasticStageSaysWhatIsOutOfReachAndWhatTheStructureDoes) {
-  const dem::Parameters base = test_support::small_specimen();
+  const dem::Parameters base = probed_small_specimen();
   auto repack = [](const dem::Parameters& q) { return dem::random_packing(q); };
   const DeformabilityOutcome d = calibrate_deformability(test_support::small_packing(), base, 60e9, 0.45, 2, {}, {}, repack);
   EXPECT_FALSE(d.feasible);
@@ -176,13 +211,11 @@ TEST(CalibrationRun, ElasticStageSaysWhatIsOutOfReachAndWhatTheStructureDoes) {
 
 // The interaction range as the further lever: a target the model made at lambda 1.1 (E_c 60 GPa,
 // the paper's K_s/K_n 0.085) is out of reach for K_s/K_n at the input's lambda 1.3, and the lever
-// finds lambda. On this loose packing nu moves little with lambda (measured at E_c 60 GPa, K_s/K_n
-// 0.085: nu 0.0043 / -0.0084 / -0.0118 and bond coordination 6.63 / 7.65 / 8.79 at lambda 1.1 /
-// 1.2 / 1.3), so the lever's nu tolerance is tightened to 0.001, which puts lambda within about
+// finds lambda. The lever's nu tolerance is tightened to 0.001, which puts lambda within about
 // 0.015 of 1.1; asserted within 0.03. The DEM at the result is within 3% in E and 0.02 in nu,
 // K_s/K_n stays at the input's.
 TEST(CalibrationRun, InteractionRangeReachesANuThatTheSpringRatioCannot) {
-  dem::Parameters known = test_support::small_specimen();
+  dem::Parameters known = probed_small_specimen();
   known.contact.interaction_range = 1.1;
   const ElasticPoint target = elastic_sweep(test_support::small_packing(), known, {{60e9, known.contact.ks_kn}}, 2).front();
   InteractionRangeLever lever;
@@ -190,7 +223,7 @@ TEST(CalibrationRun, InteractionRangeReachesANuThatTheSpringRatioCannot) {
   lever.lo = 1.05;
   lever.hi = 1.6;
   lever.nu_tolerance = 0.001;
-  const dem::Parameters base = test_support::small_specimen();
+  const dem::Parameters base = probed_small_specimen();
   const DeformabilityOutcome d =
       calibrate_deformability(test_support::small_packing(), base, target.E, target.nu, 2, {}, {}, {}, lever);
   EXPECT_LT(d.nu_reachable_hi, target.nu);  // out of reach for K_s/K_n at lambda 1.3

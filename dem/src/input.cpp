@@ -218,6 +218,8 @@ const std::vector<Key>& keys() {
         "stop once the stress falls below this fraction of the peak"));
     k.push_back(real_key("test.stop_strain_span", 0, 0.1, false, 1.0, [](Parameters& p) -> double& { return p.test.stop_strain_span; },
         "axial strain over which the stress must stay below test.stop_stress_fraction of the peak before a compression test stops (0: at once; a weak specimen's early bursts recover)"));
+    k.push_back(real_key("test.probe_strain", 0, 0.05, false, 1.0, [](Parameters& p) -> double& { return p.test.probe_strain; },
+        "axial strain to which the elastic probe (calibrate's elastic stage, verify) closes the platens, seated at half of it; past the ends' seating toe (0: test.max_strain below 0.5%, else 6e-4)"));
     k.push_back(choice_key<LoadingMode>("test.loading", {{"velocity", LoadingMode::velocity}, {"incremental", LoadingMode::incremental}},
         [](Parameters& p) -> LoadingMode& { return p.test.loading; },
         "axial loading: constant platen velocity, or displacement increments held to platen balance (Sec. 3.2)"));

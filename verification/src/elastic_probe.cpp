@@ -79,7 +79,8 @@ dem::Parameters elastic_probe_parameters(dem::Parameters p) {
   p.test.type = dem::TestKind::uniaxial;
   p.test.confining_pressure = 0.0;
   p.output.vtk_frames = 0;
-  if (p.test.max_strain >= 5e-3) p.test.max_strain = 6e-4;
+  if (p.test.probe_strain > 0.0) p.test.max_strain = p.test.probe_strain;
+  else if (p.test.max_strain >= 5e-3) p.test.max_strain = 6e-4;
   p.test.strain_rate = std::max(p.test.strain_rate, 10.0);
   return p;
 }

@@ -26,7 +26,9 @@ const std::vector<EffectCandidate>& effect_candidates();
 const EffectCandidate& effect_candidate(const std::string& effect);  // throws InputError if unknown
 
 // The specimen's E that the compliance ratio is against: the elastic probe's (platen measure) with
-// `p`'s E_c and K_s/K_n on `packing` (a pure function: `jobs` changes nothing but the time).
+// `p`'s E_c and K_s/K_n on `packing` (a pure function: `jobs` changes nothing but the time). It must
+// be read past the specimen's seating toe (test.probe_strain; the quick preset sets it): in the toe
+// it is a seating modulus, 14.7 against 82.8 GPa on the quick specimen.
 double compliance_reference_E(const dem::Particles& packing, const dem::Parameters& p, int jobs);
 
 // `base` with the candidate's effect at `value` (the other effects as in base). The machine

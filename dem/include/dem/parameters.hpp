@@ -72,6 +72,7 @@ struct TestParameters {
   double max_strain = 0.01;          // axial strain cap
   double stop_stress_fraction = 0.7; // stop once the stress falls below this fraction of the peak
   double stop_strain_span = 0.0;     // and has stayed below it over this axial strain (post_peak_stop.hpp; 2e-4 recommended)
+  double probe_strain = 0.0;         // the elastic probe's platen strain, state B (A at half); 0: elastic_probe_parameters' rule
   LoadingMode loading = LoadingMode::velocity;
   double strain_increment = 2e-5;    // incremental loading: first axial strain increment
   double balance_tolerance = 0.01;   // |top - bottom| / mean platen stress that accepts an increment

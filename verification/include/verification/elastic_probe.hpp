@@ -2,7 +2,7 @@
 //
 // elastic_compression: the platens close at the input strain rate, through the laboratory protocol
 // with the input's platens (rigid frictionless, Coulomb, glued, or FEM), to half of a small axial
-// strain (test.max_strain, default 6e-4, well below the first bond failure near 1.5e-3) and hold
+// strain (test.probe_strain, else test.max_strain, default 6e-4: elastic_probe_parameters) and hold
 // still until the assembly is in equilibrium (state A: mean unbalanced / mean contact force below
 // `equilibrium_ratio`, the two platen forces within 0.1%); then close as much again and hold
 // (state B). The moduli are incremental from A to B: the first half seats the rough specimen ends
@@ -56,8 +56,12 @@ struct ElasticProbeResult {
 };
 
 // The input as elastic_compression runs it: bond strengths lifted out of reach, no VTK frames,
-// test.max_strain at 6e-4 where the input's is at or past 5e-3 (the laboratory default, 0.01, is far
-// past the elastic range), test.strain_rate_per_s at least 10 (both states are held to
+// test.max_strain at test.probe_strain where that is given, else at 6e-4 where the input's is at or
+// past 5e-3 (the laboratory default, 0.01, is far past the elastic range). 6e-4 suits the default
+// specimen, whose platen tangent modulus reaches 91% of its linear value by 3e-4, where state A
+// sits; a specimen with coarser ends seats longer: on the 300-sphere quick specimen the platen
+// stress is still 0.05 MPa at 3e-4 and the tangent reaches 95% of its linear value only near 3e-3
+// (quick_specimen_overrides set test.probe_strain for it), test.strain_rate_per_s at least 10 (both states are held to
 // equilibrium, so the rate only sets how long it takes: 10/s changed E by 0.2% and nu by 0.002
 // against 2.5/s on the default specimen). Reports write these values beside the input.
 dem::Parameters elastic_probe_parameters(dem::Parameters p);
