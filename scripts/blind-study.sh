@@ -8,7 +8,9 @@
 # The planted values are not the loop's probe values (calibration/effect_candidates.cpp). Cases 11-13
 # plant three of the effects at 1.5-2.4 times the strength of 03, 05 and 07: an error cut is bounded by
 # the error before over the floor a right model leaves (the report's "floor"), and at the weaker
-# strengths that bound is near 3x.
+# strengths that bound is near 3x. Case 14 plants machine compliance at 1.5: case02's 0.5 was
+# 2.8 until stop 28 (the ratio was read against the quick specimen's seating modulus, 14.7 against
+# 82.8 GPa) and is a weak compliance now.
 # ~6 min a case on 2 cores (the 300-sphere specimen).
 set -euo pipefail
 out=${1:?usage: scripts/blind-study.sh OUT [BIN_DIR]}
@@ -29,6 +31,7 @@ cases=(
   "microcracks|--effect microcracks=0.45"
   "end_non_flatness|--effect end_non_flatness=0.0016"
   "bond_moments|--effect bond_moments=1.2"
+  "machine_compliance|--effect machine_compliance=1.5"
 )
 echo "| case | planted | verdict | effect found | value | sd | error before -> after (%) | floor before, after (%) | largest cut (before / floor) | wall (s) |" > "$out/summary.md"
 echo "|---|---|---|---|---|---|---|---|---|---|" >> "$out/summary.md"

@@ -45,19 +45,26 @@ double error_after(const LoopOutcome& o) { return to_json(o)["error_after_rms_pe
 
 }  // namespace
 
-// Machine compliance at k_specimen / k_machine = 0.5, curves from the ram: the loop must name it,
+// Machine compliance at k_specimen / k_machine = 1.5, curves from the ram: the loop must name it,
 // recover the ratio within two of the sd it states, that sd below 20% of the ratio (an informative
-// recovery), and cut the pre-peak error at least 3x (measured: see the note; stop 25, with the
-// laboratory nu scored, 0.554 +- 0.054, 30.3 -> 3.5%).
-// 25 model runs, 10.4 min alone on 2 cores and over the 15-min limit beside the rest of the suite
+// recovery), and cut the pre-peak error at least 3x. Until stop 28 the ratio was planted at 0.5,
+// but against the quick specimen's seating modulus (14.7 GPa, see
+// CalibrationRun.QuickPresetProbesPastTheSeatingToe): 2.8 against its true 82.8 GPa. Read against
+// the true E, 0.5 is a weak compliance (blind case02: error 8.5% before against a floor of 6.1%, no
+// 3x cut to be had), so the test plants 1.5: the ram E falls from ~52 to ~27 GPa.
+// Measured at stop 28 it FAILS on the sd: explained, machine compliance 1.148 +- 0.436 (29% of the
+// ratio), within 2 sd and a 3x cut or more; the ram E and the gauge nu of the realizations at the
+// fitted value scatter widely (13-29 GPa, 0.28-0.55: verification/results/measured_loop_blind_study.md).
+// ~25 model runs, 10.4 min alone on 2 cores and over the 15-min limit beside the rest of the suite
 // (CI of stop 26): label `slow` with the other blind cases (`ctest --test-dir build -L slow`).
 TEST(MeasuredLoopSlow, NamesAPlantedMachineComplianceRecoversItAndCutsTheError) {
   const Blind b;
-  const LoopOutcome o = b.loop(b.make("machine_compliance", 0.5), "compliance");
+  const double planted = 1.5;
+  const LoopOutcome o = b.loop(b.make("machine_compliance", planted), "compliance");
   ASSERT_EQ(o.verdict, "explained");
   EXPECT_EQ(o.effect, "machine_compliance");
-  EXPECT_LE(std::abs(o.value - 0.5), 2.0 * o.sigma) << o.value << " +- " << o.sigma;
-  EXPECT_LT(o.sigma, 0.2 * 0.5);
+  EXPECT_LE(std::abs(o.value - planted), 2.0 * o.sigma) << o.value << " +- " << o.sigma;
+  EXPECT_LT(o.sigma, 0.2 * planted);
   EXPECT_GE(error_before(o), 3.0 * error_after(o));
   EXPECT_EQ(o.ranking.front().effect, "machine_compliance");
 }
