@@ -139,7 +139,7 @@ TEST(CalibrationRun, ResumedNloptBaselineGivesTheUninterruptedHistory) {
 // 4e-3), so the default window, 3e-4 to 6e-4, read the seating: E 14.7 GPa, nu -0.0093 at the
 // paper's E_c and K_s/K_n (and compliance_reference_E with it), where the preset's window, 4e-3 to
 // 8e-3, reads 82.8 GPa, 0.220. It must read what a window twice as far on reads (linear: E within
-// 5%, nu within 0.02); with the default window it fails that by 82%.
+// 5%, nu within 0.02); with the default window it fails that by 83% (14.7 against 84.4 GPa).
 TEST(CalibrationRun, QuickPresetProbesPastTheSeatingToe) {
   const dem::Parameters p = dem::read_parameters("", quick_specimen_overrides());
   const dem::Particles& packing = test_support::small_packing();

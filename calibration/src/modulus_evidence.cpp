@@ -51,12 +51,8 @@ SampleMoments log_moments(const std::vector<double>& v) {
   return sample_moments(l);
 }
 
-SampleMoments poisson_ratio_moments(const std::vector<double>& nu) {
-  std::vector<double> v;
-  for (double x : nu)
-    if (std::isfinite(x)) v.push_back(x);
-  return sample_moments(v);
-}
+// sample_moments already keeps only the finite readings.
+SampleMoments poisson_ratio_moments(const std::vector<double>& nu) { return sample_moments(nu); }
 
 double laboratory_poisson_z(double nu_lab, double nu, double variance, double specimens) {
   if (!(nu_lab > -1.0 && nu_lab < 0.5) || !std::isfinite(nu) || !(variance > 0.0) || !std::isfinite(variance)) return NAN;

@@ -27,7 +27,7 @@ void write_parameter_set(const std::filesystem::path& file, const dem::Parameter
 
 std::vector<std::string> quick_specimen_overrides() {
   // The probe past the quick specimen's seating toe (verification/elastic_probe.hpp): at the default
-  // 6e-4 it read the seating of the rough ends, E 14.7 GPa and nu -0.009 against a gauge E of 89 GPa.
+  // 6e-4 it read the seating of the rough ends, E 14.7 GPa and nu -0.009 against 82.8 GPa and 0.220 past the toe.
   return {"specimen.particles=300", "specimen.diameter_mm=8", "specimen.height_mm=16", "specimen.porosity=0.44",
           "specimen.max_overlap_ratio=0.08", "test.probe_strain=0.008"};
 }
