@@ -427,6 +427,78 @@ TEST(FittedValueSd, CoversTheChosenValuesErrorWhenChi2ItselfScatters) {
   EXPECT_THROW(fitted_value_sd({{0.0, 1.0}}, -1.0), std::invalid_argument);
 }
 
+// The value a search reports, on the noisy parabola above (u0 = 0.5 + the data's noise, chi2
+// noise of sd s at every value tried, searched as the loop searches, wall 2 s), and on the same
+// with chi2 growing linearly past a knee |u - u0| = 0.1: the vertex of parabola_minimum (where it
+// has one; the least chi2 elsewhere) errs less than the least chi2 once chi2 scatters (s >= 2),
+// by 5-16% at s = 4 and 9 (the loop's 300-sphere specimens), and at most 11% more at s = 0; the
+// vertex is run (the loop does), and fitted_value_sd covers its error at one sd 54-92% of the time.
+TEST(ParabolaMinimum, ErrsLessThanTheLeastChi2WhenChi2Scatters) {
+  struct Errors {
+    double least = 0.0, parabola = 0.0;
+    int covered = 0, bounded = 0;
+  };
+  auto rms_error = [](double C, double s, double knee) {
+    dem::Random rng(11);
+    Errors e;
+    const int trials = 3000;
+    for (int trial = 0; trial < trials; ++trial) {
+      const double u0 = 0.5 + std::sqrt(2.0 / C) * rng.normal();
+      auto chi2 = [&](double u) {
+        const double d = std::abs(u - u0);
+        return (d < knee ? 0.5 * C * d * d : 0.5 * C * knee * (2.0 * d - knee)) + s * rng.normal();
+      };
+      std::vector<std::pair<double, double>> tried{{0.0, chi2(0.0)}};
+      const double probe = rng.uniform(0.2, 0.8);
+      tried.emplace_back(probe, chi2(probe));
+      for (int k = 0; k < 4; ++k) {
+        bool added = false;
+        for (double u : next_search_values(tried, 0.0, 1.0, 0.05, 2.0 * s)) {
+          if (std::any_of(tried.begin(), tried.end(), [&](const auto& t) { return std::abs(t.first - u) < 0.025; })) continue;
+          tried.emplace_back(u, chi2(u));
+          added = true;
+          break;
+        }
+        if (!added) break;
+      }
+      const double least = std::min_element(tried.begin(), tried.end(), [](const auto& x, const auto& y) { return x.second < y.second; })->first;
+      double v = least;
+      if (const std::optional<double> p = parabola_minimum(tried)) {  // tried too, as the loop does
+        v = *p;
+        if (std::none_of(tried.begin(), tried.end(), [&](const auto& t) { return std::abs(t.first - v) < 0.025; })) tried.emplace_back(v, chi2(v));
+      }
+      e.least += (least - 0.5) * (least - 0.5) / trials;
+      e.parabola += (v - 0.5) * (v - 0.5) / trials;
+      const double sd = fitted_value_sd(tried, s);
+      if (std::isfinite(sd)) {
+        ++e.bounded;
+        e.covered += std::abs(v - 0.5) < sd;
+      }
+    }
+    return Errors{std::sqrt(e.least), std::sqrt(e.parabola), e.covered, e.bounded};
+  };
+  for (double C : {800.0, 3000.0})
+    for (double knee : {static_cast<double>(INFINITY), 0.1}) {
+      for (double s : {2.0, 4.0, 9.0}) {
+        const Errors e = rms_error(C, s, knee);
+        std::printf("C %.0f, knee %.2f, s %.0f: rms error of the least chi2 %.4f, of the parabola %.4f; fitted_value_sd covers %.2f\n", C, knee,
+                    s, e.least, e.parabola, static_cast<double>(e.covered) / e.bounded);
+        EXPECT_LT(e.parabola, (s >= 4.0 ? 0.96 : 1.0) * e.least) << "C " << C << " knee " << knee << " s " << s;
+        EXPECT_GT(static_cast<double>(e.covered) / e.bounded, 0.5) << "C " << C << " knee " << knee << " s " << s;
+      }
+      const Errors exact = rms_error(C, 0.0, knee);
+      std::printf("C %.0f, knee %.2f, s 0: rms error of the least chi2 %.4f, of the parabola %.4f\n", C, knee, exact.least, exact.parabola);
+      EXPECT_LT(exact.parabola, 1.12 * exact.least);
+    }
+  // Exact on a parabola; nothing without a neighbour on each side, four points or positive curvature.
+  const auto v = parabola_minimum({{0.0, 16.0}, {0.2, 4.0}, {0.5, 1.0}, {0.7, 9.0}, {1.0, 36.0}});  // (10 u - 4)^2
+  ASSERT_TRUE(v.has_value());
+  EXPECT_NEAR(*v, 0.4, 1e-12);
+  EXPECT_FALSE(parabola_minimum({{0.0, 1.0}, {0.2, 4.0}, {0.5, 9.0}, {0.7, 16.0}}).has_value());
+  EXPECT_FALSE(parabola_minimum({{0.0, 4.0}, {0.5, 1.0}, {1.0, 4.0}}).has_value());
+  EXPECT_FALSE(parabola_minimum({{0.0, 1.0}, {0.2, 0.0}, {0.5, 5.0}, {0.7, 0.5}}).has_value());
+}
+
 // A candidate is judged against the best of the null runs, not the base run: one that beats the
 // base run (chi2 30) but not the best base realization (22) by ln 12 = 2.48 is not accepted, nor one
 // whose held-out tests are worse than the null's best; one that beats both is, and is within the

@@ -8,6 +8,9 @@
 #include "dem/input.hpp"
 #include "dem/measurement.hpp"
 
+#include <Eigen/Core>
+#include <Eigen/QR>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -195,10 +198,10 @@ public:
 
 private:
   // Planned runs for the ETA: fit up to 9 (start, scatter, two rescales, scatter at the fitted
-  // base), trace up to two per candidate, add ~2 per fit evaluation, the base at its scales and
+  // base), trace up to two per candidate, add ~2 per fit evaluation and the parabola's value, the base at its scales and
   // three realizations at the fitted value.
   int planned() const {
-    return 9 + 2 * static_cast<int>(effect_candidates().size()) + s_.candidates_to_fit * (s_.fit_evaluations * 2 + 4);
+    return 9 + 2 * static_cast<int>(effect_candidates().size()) + s_.candidates_to_fit * ((s_.fit_evaluations + 1) * 2 + 4);
   }
 
   LoopRun run(const std::string& stage, const std::string& label, const dem::Parameters& p) {
@@ -596,7 +599,16 @@ private:
         }
       if (!done) break;
     }
-    const auto best = std::min_element(tried.begin(), tried.end(), [](const Tried& x, const Tried& y) { return x.chi2 < y.chi2; });
+    // The value chosen: where the least-squares parabola through the best and the values beside it
+    // puts chi2's least, once chi2 scatters by Delta chi2's unit or more (parabola_minimum), run
+    // there; else (or within min_step / 2 of a value tried: that value) the least chi2.
+    std::vector<std::pair<double, double>> points;
+    for (const Tried& t : tried) points.emplace_back(t.u, t.chi2);
+    auto best = std::min_element(tried.begin(), tried.end(), [](const Tried& x, const Tried& y) { return x.chi2 < y.chi2; });
+    if (const std::optional<double> v = chi2_sd >= 1.0 ? parabola_minimum(points) : std::nullopt) {
+      try_u(*v);
+      best = std::min_element(tried.begin(), tried.end(), [&](const Tried& x, const Tried& y) { return std::abs(x.u - *v) < std::abs(y.u - *v); });
+    }
     CandidateFit f;
     f.effect = c.effect;
     f.parameter = c.parameter;
@@ -727,15 +739,22 @@ private:
 
 }  // namespace
 
+namespace {
+// The values tried (u, chi2) in order of u, and the index of the least chi2 among them.
+std::pair<std::vector<std::pair<double, double>>, std::size_t> sorted_by_u(std::vector<std::pair<double, double>> tried) {
+  std::sort(tried.begin(), tried.end());
+  std::size_t ib = 0;
+  for (std::size_t i = 1; i < tried.size(); ++i)
+    if (tried[i].second < tried[ib].second) ib = i;
+  return {std::move(tried), ib};
+}
+}  // namespace
+
 std::vector<double> next_search_values(const std::vector<std::pair<double, double>>& tried, double ulo, double uhi,
                                        double min_step, double wall) {
   if (tried.empty()) throw std::invalid_argument("next_search_values: nothing tried");
   if (!(wall >= 0.0)) throw std::invalid_argument("next_search_values: the wall height must be >= 0");
-  std::vector<std::pair<double, double>> by_u = tried;
-  std::sort(by_u.begin(), by_u.end());
-  std::size_t ib = 0;
-  for (std::size_t i = 1; i < by_u.size(); ++i)
-    if (by_u[i].second < by_u[ib].second) ib = i;
+  const auto [by_u, ib] = sorted_by_u(tried);
   const double ub = by_u[ib].first, fb = by_u[ib].second;
   // One value: a quarter of the range towards its farther bound.
   if (by_u.size() < 2) return {std::clamp(ub + (ub - ulo > uhi - ub ? -1.0 : 1.0) * 0.25 * (uhi - ulo), ulo, uhi)};
@@ -787,17 +806,41 @@ std::vector<double> next_search_values(const std::vector<std::pair<double, doubl
 }
 
 double curvature_sd(const std::vector<std::pair<double, double>>& tried) {
-  std::vector<std::pair<double, double>> by_u = tried;
-  std::sort(by_u.begin(), by_u.end());
-  std::size_t ib = 0;
-  for (std::size_t i = 1; i < by_u.size(); ++i)
-    if (by_u[i].second < by_u[ib].second) ib = i;
+  const auto [by_u, ib] = sorted_by_u(tried);
   if (ib == 0 || ib + 1 >= by_u.size()) return NAN;
   const auto [x0, f0] = by_u[ib - 1];
   const auto [x1, f1] = by_u[ib];
   const auto [x2, f2] = by_u[ib + 1];
   const double curvature = 2.0 * ((f2 - f1) / (x2 - x1) - (f1 - f0) / (x1 - x0)) / (x2 - x0);
   return curvature > 0.0 ? std::sqrt(2.0 / curvature) : NAN;
+}
+
+std::optional<double> parabola_minimum(const std::vector<std::pair<double, double>>& tried) {
+  if (tried.size() < 4) return std::nullopt;
+  const auto [by_u, ib] = sorted_by_u(tried);
+  if (ib == 0 || ib + 1 >= by_u.size()) return std::nullopt;
+  // The best, its two neighbours and the nearer of the next value below and the next above.
+  std::size_t first = ib - 1, last = ib + 1;
+  const double ub = by_u[ib].first;
+  const bool below = first > 0, above = last + 1 < by_u.size();
+  if (below && (!above || ub - by_u[first - 1].first <= by_u[last + 1].first - ub))
+    --first;
+  else
+    ++last;
+  // chi2 = a + b x + c x^2 in x = (u - u_best) / h, h the half-width: columns of like size.
+  const double h = 0.5 * (by_u[last].first - by_u[first].first);
+  Eigen::Matrix<double, 4, 3> A;
+  Eigen::Vector4d f;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double x = (by_u[first + i].first - ub) / h;
+    A.row(static_cast<Eigen::Index>(i)) << 1.0, x, x * x;
+    f(static_cast<Eigen::Index>(i)) = by_u[first + i].second;
+  }
+  const Eigen::Vector3d abc = A.colPivHouseholderQr().solve(f);
+  if (!(abc(2) > 0.0)) return std::nullopt;
+  const double v = ub - 0.5 * abc(1) / abc(2) * h;
+  if (!(v > by_u[first].first && v < by_u[last].first)) return std::nullopt;
+  return v;
 }
 
 double fitted_value_sd(const std::vector<std::pair<double, double>>& tried, double chi2_scatter_sd) {

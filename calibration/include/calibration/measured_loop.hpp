@@ -29,7 +29,8 @@
 //    signature is what it changes per segment, and it scores by the fraction of the residual's
 //    structure it explains (calibration::project), 0 when it pushes the wrong way.
 // 4. Add: the best `candidates_to_fit` fitted one at a time: a 1-D search on the fit tests that
-//    brackets the least chi2 before it refines it, the scales at each value started from those of
+//    brackets the least chi2 before it refines it and ends at the vertex of a least-squares
+//    parabola through the best and its neighbours (parabola_minimum), the scales at each value started from those of
 //    the values tried beside it and re-fitted by up to two steps of the rule of step 1 (the joint
 //    fit of the effect with the base where they interact); judged by
 //    the Bayesian information criterion over segments, chi2 + k ln n (the segment is the
@@ -206,6 +207,20 @@ std::vector<double> next_search_values(const std::vector<std::pair<double, doubl
 // NaN when the best has no neighbour on one side or the curvature is not positive.
 double curvature_sd(const std::vector<std::pair<double, double>>& tried);
 double fitted_value_sd(const std::vector<std::pair<double, double>>& tried, double chi2_scatter_sd);
+
+// Where a search's values put the least chi2 when chi2 scatters between realizations (sd s at one
+// value): the vertex of the least-squares parabola through the best of `tried` ((u, chi2) as
+// above), its two neighbours and the nearer of the next value below and above, when the best has
+// a neighbour on either side, the curvature is positive and the vertex lies between the outermost
+// of the four. The least chi2 is the least of as many realizations, so a lucky value wins as often
+// as the best one: blind microcracks 0.3, stop 28, kept the probe 0.2 (chi2 13.2; its own
+// realizations 20.8-28.8) and never tried 0.3. Four points average what three interpolate. On a
+// noisy parabola searched as the loop searches it errs less than the least chi2 for s >= 2 (5-16%
+// less at s = 4 and 9), also where chi2 grows linearly past a knee; at s = 0 up to 11% more
+// there; fitted_value_sd, read at the least of the values with the vertex's run among them, covers
+// the vertex's error at one sd 54-92% of the time (tested). The loop uses it when its chi2 scatter
+// is at least 1, Delta chi2's unit.
+std::optional<double> parabola_minimum(const std::vector<std::pair<double, double>>& tried);
 
 // The add step's judgement of a fitted candidate `f` (its run at the fitted value; one parameter
 // more than the base) against `null`, the base's runs it must beat (its realizations at the fitted
