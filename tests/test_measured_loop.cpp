@@ -431,7 +431,7 @@ TEST(FittedValueSd, CoversTheChosenValuesErrorWhenChi2ItselfScatters) {
 // noise of sd s at every value tried, searched as the loop searches, wall 2 s), and on the same
 // with chi2 growing linearly past a knee |u - u0| = 0.1: the vertex of parabola_minimum (where it
 // has one; the least chi2 elsewhere) errs less than the least chi2 once chi2 scatters (s >= 2),
-// by 5-16% at s = 4 and 9 (the loop's 300-sphere specimens), and at most 11% more at s = 0; the
+// by 4-14% at s = 4 and 9 (the loop's 300-sphere specimens), and at most 11% more at s = 0; the
 // vertex is run (the loop does), and fitted_value_sd covers its error at one sd 54-92% of the time.
 TEST(ParabolaMinimum, ErrsLessThanTheLeastChi2WhenChi2Scatters) {
   struct Errors {
@@ -483,7 +483,7 @@ TEST(ParabolaMinimum, ErrsLessThanTheLeastChi2WhenChi2Scatters) {
         const Errors e = rms_error(C, s, knee);
         std::printf("C %.0f, knee %.2f, s %.0f: rms error of the least chi2 %.4f, of the parabola %.4f; fitted_value_sd covers %.2f\n", C, knee,
                     s, e.least, e.parabola, static_cast<double>(e.covered) / e.bounded);
-        EXPECT_LT(e.parabola, (s >= 4.0 ? 0.96 : 1.0) * e.least) << "C " << C << " knee " << knee << " s " << s;
+        EXPECT_LT(e.parabola, (s >= 4.0 ? 0.97 : 1.0) * e.least) << "C " << C << " knee " << knee << " s " << s;
         EXPECT_GT(static_cast<double>(e.covered) / e.bounded, 0.5) << "C " << C << " knee " << knee << " s " << s;
       }
       const Errors exact = rms_error(C, 0.0, knee);

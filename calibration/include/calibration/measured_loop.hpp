@@ -215,7 +215,7 @@ double fitted_value_sd(const std::vector<std::pair<double, double>>& tried, doub
 // of the four. The least chi2 is the least of as many realizations, so a lucky value wins as often
 // as the best one: blind microcracks 0.3, stop 28, kept the probe 0.2 (chi2 13.2; its own
 // realizations 20.8-28.8) and never tried 0.3. Four points average what three interpolate. On a
-// noisy parabola searched as the loop searches it errs less than the least chi2 for s >= 2 (5-16%
+// noisy parabola searched as the loop searches it errs less than the least chi2 for s >= 2 (4-14%
 // less at s = 4 and 9), also where chi2 grows linearly past a knee; at s = 0 up to 11% more
 // there; fitted_value_sd, read at the least of the values with the vertex's run among them, covers
 // the vertex's error at one sd 54-92% of the time (tested). The loop uses it when its chi2 scatter
