@@ -376,6 +376,27 @@ TEST(NextSearchValues, ANeighbourWithinTheNoiseOfTheLeastIsNoWall) {
   EXPECT_THROW(next_search_values(tried, 0.0, 1.0, 0.05, -1.0), std::invalid_argument);
 }
 
+// The values a search tries on u in [0, 1] as the loop's add step tries them: the effect off at
+// u = 0, a random probe in [0.2, 0.8], then up to four values by next_search_values (least step
+// 0.05, wall `wall`), each not within 0.025 of one tried; (u, chi2(u)).
+template <class Chi2>
+std::vector<std::pair<double, double>> searched_as_the_loop_searches(Chi2& chi2, dem::Random& rng, double wall) {
+  std::vector<std::pair<double, double>> tried{{0.0, chi2(0.0)}};
+  const double probe = rng.uniform(0.2, 0.8);
+  tried.emplace_back(probe, chi2(probe));
+  for (int k = 0; k < 4; ++k) {
+    bool added = false;
+    for (double u : next_search_values(tried, 0.0, 1.0, 0.05, wall)) {
+      if (std::any_of(tried.begin(), tried.end(), [&](const auto& t) { return std::abs(t.first - u) < 0.025; })) continue;
+      tried.emplace_back(u, chi2(u));
+      added = true;
+      break;
+    }
+    if (!added) break;
+  }
+  return tried;
+}
+
 // The sd of a searched value, on a noisy parabola chi2 = C/2 (u - u0)^2 + noise, searched as the
 // loop searches (the effect off at u = 0 and the probe tried, then four values by
 // next_search_values, least step 0.05): u0 moves between datasets by the data's noise (sd
@@ -390,19 +411,7 @@ TEST(FittedValueSd, CoversTheChosenValuesErrorWhenChi2ItselfScatters) {
     for (int trial = 0; trial < 3000; ++trial) {
       const double u0 = 0.5 + std::sqrt(2.0 / C) * rng.normal();
       auto chi2 = [&](double u) { return 0.5 * C * (u - u0) * (u - u0) + s * rng.normal(); };
-      std::vector<std::pair<double, double>> tried{{0.0, chi2(0.0)}};
-      const double probe = rng.uniform(0.2, 0.8);
-      tried.emplace_back(probe, chi2(probe));
-      for (int k = 0; k < 4; ++k) {
-        bool added = false;
-        for (double u : next_search_values(tried, 0.0, 1.0, 0.05)) {
-          if (std::any_of(tried.begin(), tried.end(), [&](const auto& t) { return std::abs(t.first - u) < 0.025; })) continue;
-          tried.emplace_back(u, chi2(u));
-          added = true;
-          break;
-        }
-        if (!added) break;
-      }
+      std::vector<std::pair<double, double>> tried = searched_as_the_loop_searches(chi2, rng, 0.0);
       const auto best = *std::min_element(tried.begin(), tried.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
       const double sd = widened ? fitted_value_sd(tried, s) : curvature_sd(tried);
       if (!std::isfinite(sd)) continue;
@@ -448,19 +457,7 @@ TEST(ParabolaMinimum, ErrsLessThanTheLeastChi2WhenChi2Scatters) {
         const double d = std::abs(u - u0);
         return (d < knee ? 0.5 * C * d * d : 0.5 * C * knee * (2.0 * d - knee)) + s * rng.normal();
       };
-      std::vector<std::pair<double, double>> tried{{0.0, chi2(0.0)}};
-      const double probe = rng.uniform(0.2, 0.8);
-      tried.emplace_back(probe, chi2(probe));
-      for (int k = 0; k < 4; ++k) {
-        bool added = false;
-        for (double u : next_search_values(tried, 0.0, 1.0, 0.05, 2.0 * s)) {
-          if (std::any_of(tried.begin(), tried.end(), [&](const auto& t) { return std::abs(t.first - u) < 0.025; })) continue;
-          tried.emplace_back(u, chi2(u));
-          added = true;
-          break;
-        }
-        if (!added) break;
-      }
+      std::vector<std::pair<double, double>> tried = searched_as_the_loop_searches(chi2, rng, 2.0 * s);
       const double least = std::min_element(tried.begin(), tried.end(), [](const auto& x, const auto& y) { return x.second < y.second; })->first;
       double v = least;
       if (const std::optional<double> p = parabola_minimum(tried)) {  // tried too, as the loop does

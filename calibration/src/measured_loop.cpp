@@ -198,8 +198,8 @@ public:
 
 private:
   // Planned runs for the ETA: fit up to 9 (start, scatter, two rescales, scatter at the fitted
-  // base), trace up to two per candidate, add ~2 per fit evaluation and the parabola's value, the base at its scales and
-  // three realizations at the fitted value.
+  // base), trace up to two per candidate, add ~2 per fit evaluation and per the parabola's value,
+  // the base at its scales and three realizations at the fitted value.
   int planned() const {
     return 9 + 2 * static_cast<int>(effect_candidates().size()) + s_.candidates_to_fit * ((s_.fit_evaluations + 1) * 2 + 4);
   }
@@ -587,10 +587,13 @@ private:
     const double a = std::max(sc.projection.amplitude, 0.05);
     const double u_probe = to_u(c.probe), u_start = c.log_scale ? u_probe + std::log(a) : ulo + a * (u_probe - ulo);
     try_u(u_start);
-    for (int k = 1; k < s_.fit_evaluations; ++k) {
+    auto search_points = [&] {
       std::vector<std::pair<double, double>> points;
       for (const Tried& t : tried) points.emplace_back(t.u, t.chi2);
-      const std::vector<double> next = next_search_values(points, ulo, uhi, min_step, wall);
+      return points;
+    };
+    for (int k = 1; k < s_.fit_evaluations; ++k) {
+      const std::vector<double> next = next_search_values(search_points(), ulo, uhi, min_step, wall);
       bool done = false;
       for (double u : next)
         if (try_u(u)) {
@@ -602,10 +605,8 @@ private:
     // The value chosen: where the least-squares parabola through the best and the values beside it
     // puts chi2's least, once chi2 scatters by Delta chi2's unit or more (parabola_minimum), run
     // there; else (or within min_step / 2 of a value tried: that value) the least chi2.
-    std::vector<std::pair<double, double>> points;
-    for (const Tried& t : tried) points.emplace_back(t.u, t.chi2);
     auto best = std::min_element(tried.begin(), tried.end(), [](const Tried& x, const Tried& y) { return x.chi2 < y.chi2; });
-    if (const std::optional<double> v = chi2_sd >= 1.0 ? parabola_minimum(points) : std::nullopt) {
+    if (const std::optional<double> v = chi2_sd >= 1.0 ? parabola_minimum(search_points()) : std::nullopt) {
       try_u(*v);
       best = std::min_element(tried.begin(), tried.end(), [&](const Tried& x, const Tried& y) { return std::abs(x.u - *v) < std::abs(y.u - *v); });
     }

@@ -30,8 +30,8 @@
 //    structure it explains (calibration::project), 0 when it pushes the wrong way.
 // 4. Add: the best `candidates_to_fit` fitted one at a time: a 1-D search on the fit tests that
 //    brackets the least chi2 before it refines it and ends at the vertex of a least-squares
-//    parabola through the best and its neighbours (parabola_minimum), the scales at each value started from those of
-//    the values tried beside it and re-fitted by up to two steps of the rule of step 1 (the joint
+//    parabola through the best and its neighbours (parabola_minimum), the scales at each value
+//    started from those of the values tried beside it and re-fitted by up to two steps of the rule of step 1 (the joint
 //    fit of the effect with the base where they interact); judged by
 //    the Bayesian information criterion over segments, chi2 + k ln n (the segment is the
 //    observation: residuals along a curve are correlated), and by the held-out tests (every second
