@@ -136,9 +136,13 @@ set_tests_properties(cli_calibrate_input_unknown_key PROPERTIES PASS_REGULAR_EXP
 add_test(NAME cli_verify_measured_input_unknown_key COMMAND ${verify_exe} --suite measured --data ${PROJECT_SOURCE_DIR}/data/ldb_granite_martin1997
          --input ${CMAKE_CURRENT_BINARY_DIR}/input_unknown_key.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/vm_bad)
 set_tests_properties(cli_verify_measured_input_unknown_key PROPERTIES PASS_REGULAR_EXPRESSION "^verify: unknown input key 'contact.cohesion_kPa'")
+add_test(NAME cli_verify_measured_unknown_realizations COMMAND ${verify_exe} --suite measured --data ${PROJECT_SOURCE_DIR}/data/ldb_granite_martin1997
+         --realizations shuffled --out ${CMAKE_CURRENT_BINARY_DIR}/vm_bad)
+set_tests_properties(cli_verify_measured_unknown_realizations PROPERTIES PASS_REGULAR_EXPRESSION
+                     "^verify: --realizations 'shuffled': give strength-scaling or bond-order\n$")
 add_test(NAME cli_verify_elastic_refuses_input COMMAND ${verify_exe} --suite elastic --input ${PROJECT_SOURCE_DIR}/examples/ldb_calibrated.yaml
          --out ${CMAKE_CURRENT_BINARY_DIR}/ve_bad)
-set_tests_properties(cli_verify_elastic_refuses_input PROPERTIES PASS_REGULAR_EXPRESSION "^verify: --data, --input and --resume belong to --suite measured")
+set_tests_properties(cli_verify_elastic_refuses_input PROPERTIES PASS_REGULAR_EXPRESSION "^verify: --data, --input, --resume and --realizations belong to --suite measured")
 add_test(NAME cli_calibrate_replicates_with_noise_packings COMMAND ${calibrate_exe} --target ${PROJECT_SOURCE_DIR}/data/ldb_granite_martin1997
          --replicates 2 --noise-packings 3 --out ${CMAKE_CURRENT_BINARY_DIR}/calibrate_replicates_bad)
 set_tests_properties(cli_calibrate_replicates_with_noise_packings PROPERTIES PASS_REGULAR_EXPRESSION

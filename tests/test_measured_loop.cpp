@@ -698,3 +698,44 @@ TEST(MeasuredLoop, BaseStartsFromTheInputFileThenTheOverrides) {
   EXPECT_EQ(paper.base.contact.interaction_range, 1.3);
   EXPECT_THROW(loop_settings(true, {}, 2, (dir / "absent.yaml").string()), dem::InputError);
 }
+
+// The loop's two noise models make the parameter sets they say (measured_loop.hpp, Realizations).
+TEST(Realizations, StrengthScalingAndBondOrderMakeTheParametersTheyName) {
+  const dem::Parameters p = dem::read_parameters("");
+  const auto scaled = realization_parameters(p, Realizations::strength_scaling);
+  ASSERT_EQ(scaled.size(), 3u);
+  const double f[3] = {1.001, 0.999, 1.002};
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_DOUBLE_EQ(scaled[r].second.contact.cohesion, p.contact.cohesion * f[r]);
+    EXPECT_DOUBLE_EQ(scaled[r].second.contact.tensile_strength, p.contact.tensile_strength * f[r]);
+    EXPECT_TRUE(scaled[r].second.effects.empty());
+  }
+  const auto reordered = realization_parameters(p, Realizations::bond_order);
+  ASSERT_EQ(reordered.size(), 3u);
+  for (int r = 0; r < 3; ++r) {
+    const dem::Parameters& q = reordered[r].second;
+    EXPECT_EQ(q.contact.cohesion, p.contact.cohesion);
+    EXPECT_EQ(q.contact.tensile_strength, p.contact.tensile_strength);
+    EXPECT_EQ(q.effects.at("bond_strength.lognormal_cv"), bond_order_cv);
+    EXPECT_EQ(q.effects.at("bond_strength.seed"), r + 1.0);
+    EXPECT_TRUE(dem::invalid_effects(q).empty());
+  }
+  // A heterogeneity the parameters draw already (the bond_strength candidate) is redrawn, not added to.
+  const dem::Parameters drawn = dem::read_parameters("", {"effects.bond_strength.weibull_modulus=5", "effects.bond_strength.seed=7"});
+  const auto redrawn = realization_parameters(drawn, Realizations::bond_order);
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_EQ(redrawn[r].second.effects.count("bond_strength.lognormal_cv"), 0u);
+    EXPECT_EQ(redrawn[r].second.effects.at("bond_strength.weibull_modulus"), 5.0);
+    EXPECT_EQ(redrawn[r].second.effects.at("bond_strength.seed"), 8.0 + r);
+  }
+  EXPECT_EQ(parse_realizations("bond-order"), Realizations::bond_order);
+  EXPECT_EQ(parse_realizations(realizations_name(Realizations::strength_scaling)), Realizations::strength_scaling);
+  EXPECT_THROW(parse_realizations("shuffled"), dem::InputError);
+  // Only a history of the new kind carries the key, so histories written before it resume.
+  LoopSettings s;
+  s.base = p;
+  Dataset d;
+  EXPECT_FALSE(s.as_json(d, "x").contains("realizations"));
+  s.realizations = Realizations::bond_order;
+  EXPECT_EQ(s.as_json(d, "x").at("realizations"), "bond-order");
+}

@@ -7,12 +7,16 @@
 #include "calibration/measured_loop.hpp"
 #include "calibration/strength_calibration.hpp"
 #include "calibration/synthetic_dataset.hpp"
+#include "dem/bonded_specimen.hpp"
+#include "dem/laboratory_test.hpp"
 #include "dem/packing.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 
 using namespace calibration;
 
@@ -112,4 +116,44 @@ TEST(MeasuredLoop, AddsNothingWithoutAnEffectAndResumesToTheSameOutcome) {
   EXPECT_EQ(again.runs, o.runs);
   EXPECT_EQ(again.verdict, o.verdict);
   EXPECT_EQ(again.base.all.value, o.base.all.value);  // bit for bit: jobs are pure functions
+}
+
+// Why the loop offers realizations that reorder the failures (measured_loop.hpp, Realizations):
+// on the unconfined test of the 300-sphere specimen, every bond's strengths x 1.001 replays the
+// first 100 failures, the same bonds (98-99%), while per-bond factors of CV 0.01 (mean moved by
+// ~0.03%) change a fifth of them or more (seeds 1, 2: 62-78% the same). Stop 30's figures; the
+// bounds below sit between the two.
+TEST(Realizations, StrengthScalingReplaysTheEarlyFailuresAndBondOrderReordersThem) {
+  dem::Parameters base = loop_settings(true, {}, 1).base;
+  base.test.type = dem::TestKind::uniaxial;
+  base.test.max_strain = 0.0035;  // the 100th failure comes at ~0.003, the peak at 0.0042
+  const dem::Particles packing = dem::make_specimen(base);
+  constexpr std::size_t first = 100;
+  const auto first_failed = [&packing](const dem::Parameters& p) {
+    auto sim = dem::make_bonded_simulation(packing, p);
+    dem::run_laboratory_test(*sim, p);
+    std::vector<std::pair<int, int>> bonds;
+    for (const dem::FailureEvent& f : sim->failures()) {
+      const std::pair<int, int> b{f.a, f.b};
+      if (std::find(bonds.begin(), bonds.end(), b) == bonds.end()) bonds.push_back(b);
+      if (bonds.size() == first) break;
+    }
+    return bonds;
+  };
+  const auto shared = [](const std::vector<std::pair<int, int>>& x, const std::vector<std::pair<int, int>>& y) {
+    std::size_t n = 0;
+    for (const auto& b : x) n += std::find(y.begin(), y.end(), b) != y.end();
+    return static_cast<double>(n) / static_cast<double>(x.size());
+  };
+  const auto reference = first_failed(base);
+  ASSERT_EQ(reference.size(), first);
+  const auto scaled = realization_parameters(base, Realizations::strength_scaling);
+  const auto reordered = realization_parameters(base, Realizations::bond_order);
+  const double replayed = shared(reference, first_failed(scaled[0].second));  // x 1.001
+  double reordered_shared = 0.0;
+  for (int r = 0; r < 2; ++r) reordered_shared += 0.5 * shared(reference, first_failed(reordered[r].second));
+  std::cout << "of the first " << first << " failures, the same bonds: strengths x 1.001 " << replayed
+            << ", bond order (seeds 1, 2, mean) " << reordered_shared << std::endl;
+  EXPECT_GE(replayed, 0.95);
+  EXPECT_LE(reordered_shared, 0.85);
 }

@@ -36,12 +36,12 @@
 namespace {
 
 int run_measured(const std::string& data_dir, const std::string& out, bool quick, bool resume, int jobs,
-                 const std::vector<std::string>& overrides, const std::string& input_file) {
+                 const std::vector<std::string>& overrides, const std::string& input_file, const std::string& realizations) {
   namespace fs = std::filesystem;
   if (data_dir.empty()) throw dem::InputError("--suite measured needs --data DATASET");
   const calibration::Dataset data = calibration::read_dataset(data_dir);
-  const calibration::LoopSettings s = calibration::loop_settings(
-      quick, overrides, calibration::jobs_or_cores(jobs), input_file);
+  calibration::LoopSettings s = calibration::loop_settings(quick, overrides, calibration::jobs_or_cores(jobs), input_file);
+  s.realizations = calibration::parse_realizations(realizations);
   const dem::Particles packing = dem::make_specimen(s.base);
   fs::create_directories(out);
   calibration::History history(fs::path(out) / "history.jsonl",
@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
   int threads = 0;
   app.add_option("--suite", suite_name, "suite to run: elastic (the verification cases) or measured (the measured-data loop)")
       ->check(CLI::IsMember({"elastic", "measured"}));
-  std::string data_dir, input_file;
+  std::string data_dir, input_file, realizations = "strength-scaling";
   bool resume = false;
   int jobs = 0;
   app.add_option("--data", data_dir, "measured: the dataset directory (data/<name>) or its dataset.yaml");
@@ -81,6 +81,10 @@ int main(int argc, char** argv) {
                                         "examples/ldb_calibrated.yaml (default: the paper's parameters)")
       ->check(CLI::ExistingFile);
   app.add_flag("--resume", resume, "measured: continue the loop in --out from its history.jsonl");
+  app.add_option("--realizations", realizations,
+                 "measured: how the model's own scatter is sampled: strength-scaling (every bond's strengths x 1.001, "
+                 "0.999, 1.002; replays the early failures) or bond-order (per-bond factors of CV 0.01; reorders them)")
+      ->capture_default_str();
   app.add_option("--jobs", jobs, "measured: tests at once (default: the number of cores)")->check(CLI::Range(1, 1024));
   app.add_flag("--quick", quick, "lower fidelity: 2 seeds, a cross instead of the full Liao grid, no size study (CI)");
   app.add_option("--set", overrides, "override an input key: section.key=value (repeatable)");
@@ -89,9 +93,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "threads (default: all cores)")->check(CLI::Range(1, 1024));
   CLI11_PARSE(app, argc, argv);
   try {
-    if (suite_name == "measured") return run_measured(data_dir, out, quick, resume, jobs, overrides, input_file);
-    if (!data_dir.empty() || resume || !input_file.empty())
-      throw dem::InputError("--data, --input and --resume belong to --suite measured (the elastic suite's references "
+    if (suite_name == "measured") return run_measured(data_dir, out, quick, resume, jobs, overrides, input_file, realizations);
+    if (!data_dir.empty() || resume || !input_file.empty() || realizations != "strength-scaling")
+      throw dem::InputError("--data, --input, --resume and --realizations belong to --suite measured (the elastic suite's references "
                             "follow --set)");
     verify::Context ctx;
     ctx.p = dem::read_parameters("", overrides);

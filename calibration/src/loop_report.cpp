@@ -121,7 +121,8 @@ json to_json(const LoopOutcome& o) {
                    {"E_c_GPa", o.fitted.contact.E_c * 1e-9}, {"c_MPa", o.fitted.contact.cohesion * 1e-6},
                    {"T_MPa", o.fitted.contact.tensile_strength * 1e-6},
                    {"phi_deg", o.fitted.contact.friction_angle * 180.0 / M_PI}, {"ks_kn", o.fitted.contact.ks_kn}}},
-          {"model_scatter", {{"peak_sd_MPa", [&] {
+          {"model_scatter", {{"realizations", realizations_name(o.realizations)},
+                             {"peak_sd_MPa", [&] {
                                 json a = json::array();
                                 for (double v : o.scatter_peak_sd) a.push_back(v * 1e-6);
                                 return a;
@@ -176,8 +177,11 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
      << f4(o.fitted.contact.E_c * 1e-9) << " GPa; bond strengths c " << f4(o.fitted.contact.cohesion * 1e-6) << " MPa, T "
      << f4(o.fitted.contact.tensile_strength * 1e-6) << " MPa (scaled together to the peaks); phi "
      << f4(o.fitted.contact.friction_angle * 180.0 / M_PI) << " deg and K_s/K_n " << f4(o.fitted.contact.ks_kn)
-     << " as the input's.\n\nThe model's own scatter at the fitted base (four realizations under bond-strength changes of 0.1-0.2%, "
-     << "pooled over the tests): sd relative to the deviator";
+     << " as the input's.\n\nThe model's own scatter at the fitted base (four realizations "
+     << (o.realizations == Realizations::bond_order
+             ? "under per-bond strength factors of CV 0.01, which reorder the early failures"
+             : "under bond-strength changes of 0.1-0.2%, which replay the early failures")
+     << ", pooled over the tests): sd relative to the deviator";
   for (std::size_t g = 0; g < o.scatter_relative_sd.size(); ++g)
     md << (g ? ", " : " ") << segment_name(scored_segments[g]) << " " << f4(100.0 * o.scatter_relative_sd[g]) << "%";
   md << "; peak sd";

@@ -33,7 +33,7 @@ json LoopSettings::as_json(const Dataset& d, const std::string& packing) const {
   json tests = json::array();
   for (const MeasuredTest& t : d.tests)
     tests.push_back({{"p_Pa", t.confining_pressure}, {"peak_Pa", t.peak_sigma_1}, {"points", t.sigma_1.size()}});
-  return {{"loop", "measured"},
+  json j = {{"loop", "measured"},
           {"dataset", d.name},
           {"tests", tests},
           {"packing", packing},
@@ -42,6 +42,53 @@ json LoopSettings::as_json(const Dataset& d, const std::string& packing) const {
           {"fit_evaluations", fit_evaluations},
           {"stop_at_first_sufficient", stop_at_first_sufficient},
           {"extra", extra}};
+  // (A history of the default realizations has no such key: those written before it existed resume.)
+  if (realizations != Realizations::strength_scaling) j["realizations"] = realizations_name(realizations);
+  return j;
+}
+
+Realizations parse_realizations(const std::string& name) {
+  if (name == "strength-scaling") return Realizations::strength_scaling;
+  if (name == "bond-order") return Realizations::bond_order;
+  throw dem::InputError("--realizations '" + name + "': give strength-scaling or bond-order");
+}
+
+std::string realizations_name(Realizations r) {
+  return r == Realizations::bond_order ? "bond-order" : "strength-scaling";
+}
+
+std::vector<std::pair<std::string, dem::Parameters>> realization_parameters(const dem::Parameters& p, Realizations kind) {
+  const auto fmt = [](double v) {
+    std::ostringstream os;
+    os << std::setprecision(4) << v;
+    return os.str();
+  };
+  std::vector<std::pair<std::string, dem::Parameters>> out;
+  if (kind == Realizations::strength_scaling) {
+    for (double f : {1.001, 0.999, 1.002}) {
+      dem::Parameters q = p;
+      q.contact.cohesion *= f;
+      q.contact.tensile_strength *= f;
+      out.emplace_back("strengths x" + fmt(f), q);
+    }
+    return out;
+  }
+  const auto value = [&p](const std::string& key, double absent) {
+    const auto it = p.effects.find(key);
+    return it == p.effects.end() ? absent : it->second;
+  };
+  // A heterogeneity the parameters already draw is redrawn with other seeds; else the smallest
+  // jitter that reorders the early failures is drawn.
+  const bool drawn = value("bond_strength.lognormal_cv", 0.0) > 0.0 || value("bond_strength.weibull_modulus", 0.0) > 0.0;
+  const double seed = value("bond_strength.seed", 1.0);
+  for (int r = 1; r <= 3; ++r) {
+    dem::Parameters q = p;
+    const double s = drawn ? seed + r : r;
+    if (!drawn) q.effects["bond_strength.lognormal_cv"] = bond_order_cv;
+    q.effects["bond_strength.seed"] = s;
+    out.emplace_back("bond order, seed " + fmt(s), q);
+  }
+  return out;
 }
 
 std::vector<std::string> loop_overrides(bool quick, const std::vector<std::string>& overrides) {
@@ -179,6 +226,7 @@ public:
                                                                                    : 0.01 * full_lateral;
     o_.dataset = d.name;
     o_.strain_measure = gauge_ ? "gauge" : "platen";
+    o_.realizations = s.realizations;
     for (std::size_t k : held_) o_.held_out.push_back(scored_[k]);
     t0_ = std::chrono::steady_clock::now();
   }
@@ -306,8 +354,7 @@ private:
   // resolves (x 1 +- 1e-3, 1 + 2e-3); `start` first.
   std::vector<LoopRun> realizations(const std::string& stage, const std::string& what, const dem::Parameters& p, const LoopRun& start) {
     std::vector<LoopRun> runs{start};
-    for (double f : {1.001, 0.999, 1.002})
-      runs.push_back(run(stage, what + "scatter: strengths x" + fmt(f), scaled_strength(p, f)));
+    for (const auto& [label, q] : realization_parameters(p, s_.realizations)) runs.push_back(run(stage, what + "scatter: " + label, q));
     return runs;
   }
 

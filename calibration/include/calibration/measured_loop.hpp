@@ -63,8 +63,30 @@
 
 namespace calibration {
 
+// How the loop makes another realization of one parameter set, the model's own scatter (step 1).
+// strength_scaling: the bond strengths x 1.001, 0.999, 1.002. A uniform scaling of every bond's
+//   strength replays the specimen's early failures, the same bonds in the same order at 1.001 x
+//   the strain (measured at stop 30, unconfined test of the 300-sphere specimen: the first 100
+//   failures 98-99% the same bonds, rank correlation 0.997-1.000; the gauge window, 40-60% of the
+//   peak, holds its failures 18-63), so its realizations differ in where the window falls, not in
+//   what breaks in it: a lower bound on the scatter of two specimens.
+// bond_order: each bond's strengths times its own log-normal factor of unit mean and CV 0.01
+//   (effect bond_strength, seeds 1, 2, 3; where that effect is on, its own draw with three other
+//   seeds). The mean strength moves by 0.01 / sqrt(bonds), ~0.03%, yet the early failures are
+//   reordered (the first 100: 62-91% the same bonds, rank correlation 0.64-0.91), as between two
+//   specimens of one rock; the spread it gives still grows with the CV (stop 29), so it too is a
+//   lower bound, a larger one.
+enum class Realizations { strength_scaling, bond_order };
+inline constexpr double bond_order_cv = 0.01;
+Realizations parse_realizations(const std::string& name);  // "strength-scaling" | "bond-order"; InputError otherwise
+std::string realizations_name(Realizations r);
+
+// The three realizations of p beside p itself, with their labels, as the loop runs them.
+std::vector<std::pair<std::string, dem::Parameters>> realization_parameters(const dem::Parameters& p, Realizations kind);
+
 struct LoopSettings {
   dem::Parameters base;              // the start: the input's parameters
+  Realizations realizations = Realizations::strength_scaling;  // the model's own scatter (above)
   int jobs = 1;                      // tests at once
   int candidates_to_fit = 2;         // the best-ranked candidates the add step fits
   int fit_evaluations = 5;           // values of a candidate's parameter tried (each 1-2 envelopes)
@@ -150,6 +172,7 @@ struct LoopOutcome {
   double uncertainty_lateral_strain = 0.0;
   bool uncertainty_stated = true;
   std::string strain_measure;        // platen | gauge
+  Realizations realizations = Realizations::strength_scaling;  // how its scatter was measured
   double E_target = 0.0;             // Pa, the laboratory E (else the lowest curve's, shown only)
   std::string E_target_source;
   dem::Parameters fitted;            // the base after step 1
