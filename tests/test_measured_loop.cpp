@@ -739,3 +739,16 @@ TEST(Realizations, StrengthScalingAndBondOrderMakeTheParametersTheyName) {
   s.realizations = Realizations::bond_order;
   EXPECT_EQ(s.as_json(d, "x").at("realizations"), "bond-order");
 }
+
+// An accepted candidate names a value only when its search bounds its sd (measured_loop.hpp).
+TEST(NamesAValue, AnAcceptedCandidateWithABoundedSdOnly) {
+  CandidateFit f;
+  f.accepted = true;
+  f.sigma = 0.05;
+  EXPECT_TRUE(names_a_value(f));
+  f.sigma = NAN;  // least chi2 on the range's bound (the LdB curves' end friction 0.6, stop 30)
+  EXPECT_FALSE(names_a_value(f));
+  f.sigma = 0.05;
+  f.accepted = false;
+  EXPECT_FALSE(names_a_value(f));
+}

@@ -168,7 +168,7 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
   md << "**Verdict: " << o.verdict << "**";
   if (o.verdict == "explained")
     md << ": " << o.effect << " " << (best ? best->parameter : "") << " = " << f4(o.value)
-       << (std::isfinite(o.sigma) ? " +- " + f4(o.sigma) : std::string(" (sd not bounded)"));
+       << " +- " << f4(o.sigma);  // (an attributed value's sd is bounded: names_a_value)
   md << "\n\n";
   md << "Uncertainty per point: stress " << f4(o.uncertainty_stress * 1e-6) << " MPa, strain " << f4(o.uncertainty_strain)
      << (o.uncertainty_stated ? " (stated by the dataset)" : " (not stated: 1% of full scale assumed)") << "; strain measure "
@@ -237,7 +237,8 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
        << "The null each candidate is judged against: the lowest chi2 of the base's realizations at the fitted base (";
     for (std::size_t k = 0; k < o.base_realization_chi2.size(); ++k) md << (k ? ", " : "") << f4(o.base_realization_chi2[k]);
     md << ") and of the base at the candidate's scales, both with the base's scatter. An accepted candidate's residual is "
-       << "noise when its chi2 with its own scatter (four realizations at its value) is below the 95% point. A value's sd is "
+       << "noise when its chi2 with its own scatter (four realizations at its value) is below the 95% point; it is attributed "
+       << "only with a bounded sd (sd -: its least chi2 lies on its range's bound, and names no value). A value's sd is "
        << "the chi2 curvature's (Delta chi2 = 1) widened by the scatter of chi2 between realizations (sd s): x sqrt(1 + s) "
        << "(calibration::fitted_value_sd).\n\n"
        << "| effect | value | sd | E_c x, strengths x | chi2 all (base " << f4(o.base.all.value) << ") | null chi2 all | chi2 held out (base "

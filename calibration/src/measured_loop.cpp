@@ -47,6 +47,8 @@ json LoopSettings::as_json(const Dataset& d, const std::string& packing) const {
   return j;
 }
 
+bool names_a_value(const CandidateFit& f) { return f.accepted && std::isfinite(f.sigma); }
+
 Realizations parse_realizations(const std::string& name) {
   if (name == "strength-scaling") return Realizations::strength_scaling;
   if (name == "bond-order") return Realizations::bond_order;
@@ -743,13 +745,13 @@ private:
       if (k.E != 1.0 || k.strength != 1.0) null.push_back(run("add", "base" + scales_label(k), scaled(k)));
       judge_candidate(f, null, n, !held_.empty());
       if (f.accepted) own_scatter(f);
-      const bool sufficient = f.accepted && f.within_noise;
+      const bool sufficient = names_a_value(f) && f.within_noise;
       o_.fits.push_back(std::move(f));
       if (sufficient && s_.stop_at_first_sufficient) break;
     }
     const CandidateFit* chosen = nullptr;
     for (const CandidateFit& f : o_.fits)
-      if (f.accepted && (!chosen || f.bic < chosen->bic)) chosen = &f;
+      if (names_a_value(f) && (!chosen || f.bic < chosen->bic)) chosen = &f;
     if (chosen && chosen->within_noise) {
       o_.verdict = "explained";
       o_.effect = chosen->effect;

@@ -253,6 +253,13 @@ std::optional<double> parabola_minimum(const std::vector<std::pair<double, doubl
 // (delta_bic < 0 and held_out_better).
 void judge_candidate(CandidateFit& f, const std::vector<LoopRun>& null, int segments, bool has_held_out);
 
+// Whether an accepted candidate names a value: its sd is bounded by the search. A least chi2 on
+// its range's bound (the LdB curves with realizations that reorder the early failures: end
+// friction at 0.6, the top of steel on rock, with E_c x 1.99, stop 30) says the data ask for more
+// of the effect than its range holds, or for something else, not what its value is; such a
+// candidate is shown as the best partial one and the verdict stays "unexplained".
+bool names_a_value(const CandidateFit& f);
+
 // Runs (or resumes, from `history`) the loop; `say` gets a line per model run with its stage and
 // an ETA. Throws dem::InputError when the dataset has no curve to compare.
 LoopOutcome run_measured_loop(const Dataset& data, const dem::Particles& packing, const LoopSettings& s, History& history,
