@@ -20,6 +20,15 @@
 
 namespace calibration {
 
+namespace {
+// A parameter value in a run's label, to 4 significant digits.
+std::string label_number(double v) {
+  std::ostringstream os;
+  os << std::setprecision(4) << v;
+  return os.str();
+}
+}  // namespace
+
 std::optional<double> unconfined_gauge_nu(const LoopRun& r) {
   if (r.points.empty() || r.points.front().confining_pressure != 0.0) return std::nullopt;
   const EnvelopePoint& e = r.points.front();
@@ -60,11 +69,7 @@ std::string realizations_name(Realizations r) {
 }
 
 std::vector<std::pair<std::string, dem::Parameters>> realization_parameters(const dem::Parameters& p, Realizations kind) {
-  const auto fmt = [](double v) {
-    std::ostringstream os;
-    os << std::setprecision(4) << v;
-    return os.str();
-  };
+  const auto fmt = label_number;
   std::vector<std::pair<std::string, dem::Parameters>> out;
   if (kind == Realizations::strength_scaling) {
     for (double f : {1.001, 0.999, 1.002}) {
@@ -352,8 +357,8 @@ private:
     return std::sqrt(var / n) / (mean_peak / n) / std::sqrt(n);
   }
 
-  // Three more realizations of the run `start` at p: changes of the bond strengths no measurement
-  // resolves (x 1 +- 1e-3, 1 + 2e-3); `start` first.
+  // Three more realizations of the run `start` at p, of the kind the settings name
+  // (realization_parameters); `start` first.
   std::vector<LoopRun> realizations(const std::string& stage, const std::string& what, const dem::Parameters& p, const LoopRun& start) {
     std::vector<LoopRun> runs{start};
     for (const auto& [label, q] : realization_parameters(p, s_.realizations)) runs.push_back(run(stage, what + "scatter: " + label, q));
@@ -545,11 +550,7 @@ private:
                      [](const CandidateScore& a, const CandidateScore& b) { return a.projection.explained > b.projection.explained; });
   }
 
-  static std::string fmt(double v) {
-    std::ostringstream os;
-    os << std::setprecision(4) << v;
-    return os.str();
-  }
+  static std::string fmt(double v) { return label_number(v); }
 
   // The base's two scales on top of the fitted base (E_c and the bond strengths c, T).
   struct Scales {
