@@ -121,8 +121,10 @@ TEST(MeasuredLoop, AddsNothingWithoutAnEffectAndResumesToTheSameOutcome) {
 // Why the loop offers realizations that reorder the failures (measured_loop.hpp, Realizations):
 // on the unconfined test of the 300-sphere specimen, every bond's strengths x 1.001 replays the
 // first 100 failures, the same bonds (98-99%), while per-bond factors of CV 0.01 (mean moved by
-// ~0.03%) change a fifth of them or more (seeds 1, 2: 62-78% the same). Stop 30's figures; the
-// bounds below sit between the two.
+// ~0.03%) change some of them. How many is itself chaotic: seeds 1, 2 keep 70% of them (mean) in
+// the Release build, 93% in the Debug + sanitizer build (the order of floating-point operations
+// differs), against 98% and 100% for x 1.001. So the test asks that the jitter keep at least 5
+// points fewer than the scaling, in any build (with CV 1e-4 it keeps 99.5%: the test fails).
 TEST(Realizations, StrengthScalingReplaysTheEarlyFailuresAndBondOrderReordersThem) {
   dem::Parameters base = loop_settings(true, {}, 1).base;
   base.test.type = dem::TestKind::uniaxial;
@@ -155,5 +157,5 @@ TEST(Realizations, StrengthScalingReplaysTheEarlyFailuresAndBondOrderReordersThe
   std::cout << "of the first " << first << " failures, the same bonds: strengths x 1.001 " << replayed
             << ", bond order (seeds 1, 2, mean) " << reordered_shared << std::endl;
   EXPECT_GE(replayed, 0.95);
-  EXPECT_LE(reordered_shared, 0.85);
+  EXPECT_LE(reordered_shared, replayed - 0.05);
 }
