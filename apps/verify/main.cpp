@@ -73,7 +73,8 @@ int main(int argc, char** argv) {
   int threads = 0;
   app.add_option("--suite", suite_name, "suite to run: elastic (the verification cases) or measured (the measured-data loop)")
       ->check(CLI::IsMember({"elastic", "measured"}));
-  std::string data_dir, input_file, realizations = "strength-scaling";
+  const std::string default_realizations = calibration::realizations_name(calibration::LoopSettings{}.realizations);
+  std::string data_dir, input_file, realizations = default_realizations;
   bool resume = false;
   int jobs = 0;
   app.add_option("--data", data_dir, "measured: the dataset directory (data/<name>) or its dataset.yaml");
@@ -94,7 +95,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     if (suite_name == "measured") return run_measured(data_dir, out, quick, resume, jobs, overrides, input_file, realizations);
-    if (!data_dir.empty() || resume || !input_file.empty() || realizations != "strength-scaling")
+    if (!data_dir.empty() || resume || !input_file.empty() || realizations != default_realizations)
       throw dem::InputError("--data, --input, --resume and --realizations belong to --suite measured (the elastic suite's references "
                             "follow --set)");
     verify::Context ctx;

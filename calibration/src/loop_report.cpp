@@ -179,7 +179,7 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
      << f4(o.fitted.contact.friction_angle * 180.0 / M_PI) << " deg and K_s/K_n " << f4(o.fitted.contact.ks_kn)
      << " as the input's.\n\nThe model's own scatter at the fitted base (four realizations "
      << (o.realizations == Realizations::bond_order
-             ? "under per-bond strength factors of CV 0.01, which reorder the early failures"
+             ? "under per-bond strength factors of CV " + f4(bond_order_cv) + ", which reorder the early failures"
              : "under bond-strength changes of 0.1-0.2%, which replay the early failures")
      << ", pooled over the tests): sd relative to the deviator";
   for (std::size_t g = 0; g < o.scatter_relative_sd.size(); ++g)

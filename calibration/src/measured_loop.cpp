@@ -5,6 +5,7 @@
 #include "calibration/modulus_evidence.hpp"
 #include "calibration/parameter_set.hpp"
 #include "calibration/strength_calibration.hpp"
+#include "dem/effects.hpp"
 #include "dem/input.hpp"
 #include "dem/measurement.hpp"
 
@@ -26,6 +27,19 @@ std::string label_number(double v) {
   std::ostringstream os;
   os << std::setprecision(4) << v;
   return os.str();
+}
+
+dem::Parameters scaled_strength(const dem::Parameters& p, double scale) {
+  dem::Parameters q = p;
+  q.contact.cohesion *= scale;
+  q.contact.tensile_strength *= scale;
+  return q;
+}
+
+const dem::Effect& catalogue_effect(const std::string& name) {
+  for (const auto& e : dem::effect_catalogue())
+    if (e->name() == name) return *e;
+  throw std::logic_error("measured loop: the catalogue has no effect " + name);
 }
 }  // namespace
 
@@ -69,31 +83,24 @@ std::string realizations_name(Realizations r) {
 }
 
 std::vector<std::pair<std::string, dem::Parameters>> realization_parameters(const dem::Parameters& p, Realizations kind) {
-  const auto fmt = label_number;
   std::vector<std::pair<std::string, dem::Parameters>> out;
   if (kind == Realizations::strength_scaling) {
-    for (double f : {1.001, 0.999, 1.002}) {
-      dem::Parameters q = p;
-      q.contact.cohesion *= f;
-      q.contact.tensile_strength *= f;
-      out.emplace_back("strengths x" + fmt(f), q);
-    }
+    for (double f : {1.001, 0.999, 1.002}) out.emplace_back("strengths x" + label_number(f), scaled_strength(p, f));
     return out;
   }
-  const auto value = [&p](const std::string& key, double absent) {
-    const auto it = p.effects.find(key);
-    return it == p.effects.end() ? absent : it->second;
-  };
-  // A heterogeneity the parameters already draw is redrawn with other seeds; else the smallest
-  // jitter that reorders the early failures is drawn.
-  const bool drawn = value("bond_strength.lognormal_cv", 0.0) > 0.0 || value("bond_strength.weibull_modulus", 0.0) > 0.0;
-  const double seed = value("bond_strength.seed", 1.0);
+  // A heterogeneity the parameters already draw (the effect's own test of being on) is redrawn
+  // with other seeds; else the smallest jitter that reorders the early failures is drawn.
+  const dem::Effect& bonds = catalogue_effect("bond_strength");
+  const std::vector<dem::EffectKey> keys = bonds.keys();
+  const dem::EffectSettings settings(p, bonds.name(), keys);
+  const bool drawn = bonds.active(settings);
+  const double seed = settings["seed"];
   for (int r = 1; r <= 3; ++r) {
     dem::Parameters q = p;
     const double s = drawn ? seed + r : r;
-    if (!drawn) q.effects["bond_strength.lognormal_cv"] = bond_order_cv;
-    q.effects["bond_strength.seed"] = s;
-    out.emplace_back("bond order, seed " + fmt(s), q);
+    if (!drawn) q.effects[bonds.name() + ".lognormal_cv"] = bond_order_cv;
+    q.effects[bonds.name() + ".seed"] = s;
+    out.emplace_back("bond order, seed " + label_number(s), q);
   }
   return out;
 }
@@ -192,13 +199,6 @@ double mean_log_peak_ratio(const std::vector<CurveResidual>& r) {
   double s = 0.0;
   for (const CurveResidual& t : r) s += std::log(t.measured_peak / t.computed_peak);
   return s / static_cast<double>(r.size());
-}
-
-dem::Parameters scaled_strength(const dem::Parameters& p, double scale) {
-  dem::Parameters q = p;
-  q.contact.cohesion *= scale;
-  q.contact.tensile_strength *= scale;
-  return q;
 }
 
 class Loop {
@@ -489,7 +489,7 @@ private:
     }
     if (!E_from_gauge_ && !any_modulus)
       throw dem::InputError("verify --suite measured: no modulus to fit in dataset " + d_.name + ": no laboratory E, and no curve has two points between " +
-                            fmt(100 * toe_end_fraction) + "% and " + fmt(100 * linear_end_fraction) + "% of its peak deviator");
+                            label_number(100 * toe_end_fraction) + "% and " + label_number(100 * linear_end_fraction) + "% of its peak deviator");
     dem::Parameters p = s_.base;
     LoopRun r = run("fit", "start", p);
     measure_scatter(p, r);
@@ -550,8 +550,6 @@ private:
                      [](const CandidateScore& a, const CandidateScore& b) { return a.projection.explained > b.projection.explained; });
   }
 
-  static std::string fmt(double v) { return label_number(v); }
-
   // The base's two scales on top of the fitted base (E_c and the bond strengths c, T).
   struct Scales {
     double E = 1.0, strength = 1.0;
@@ -568,7 +566,7 @@ private:
   // are re-fitted. Up to `rescales` rescales by the base fit's rule (each when the moduli or the
   // peaks ask for more than their scatter), each kept only if it lowers chi2.
   LoopRun at_value(const std::string& stage, const EffectCandidate& c, double v, Scales& k, int rescales) {
-    const std::string what = c.effect + " " + c.parameter + " " + fmt(v);
+    const std::string what = c.effect + " " + c.parameter + " " + label_number(v);
     LoopRun r = run(stage, what + scales_label(k), with_effect(scaled(k), c, v, specimen_E_));
     for (int i = 0; i < rescales; ++i) {
       const auto [fe, fc] = rescale_factors({&r});
@@ -584,8 +582,8 @@ private:
 
   static std::string scales_label(const Scales& k) {
     std::string l;
-    if (k.E != 1.0) l += ", E_c x" + fmt(k.E);
-    if (k.strength != 1.0) l += ", strengths x" + fmt(k.strength);
+    if (k.E != 1.0) l += ", E_c x" + label_number(k.E);
+    if (k.strength != 1.0) l += ", strengths x" + label_number(k.strength);
     return l;
   }
 
@@ -703,7 +701,7 @@ private:
   void own_scatter(CandidateFit& f) {
     const EffectCandidate& c = effect_candidate(f.effect);
     const dem::Parameters p = with_effect(scaled({f.E_scale, f.strength_scale}), c, f.value, specimen_E_);
-    std::vector<LoopRun> runs = realizations("add", c.effect + " " + fmt(f.value) + " ", p, f.run);
+    std::vector<LoopRun> runs = realizations("add", c.effect + " " + label_number(f.value) + " ", p, f.run);
     // The gauge E's variance has the three degrees of freedom of one test's four values, and its
     // estimate swings widely (case03 of /tmp/blind/run9: sd 53% at the fitted base, 0.3% at the
     // fitted microcracks): pooled with the base's (equal degrees of freedom), the same gauge.
