@@ -496,6 +496,95 @@ TEST(ParabolaMinimum, ErrsLessThanTheLeastChi2WhenChi2Scatters) {
   EXPECT_FALSE(parabola_minimum({{0.0, 1.0}, {0.2, 0.0}, {0.5, 5.0}, {0.7, 0.5}}).has_value());
 }
 
+// The interval a search cannot tell from its chosen value: every value tried at or below the
+// threshold, each end carried linearly to the threshold towards the next value beyond it; an end
+// with nothing beyond it rising above the threshold is open. Blind case06's own search (end
+// friction 0.5, stop 30; chi2 on the fit tests, threshold 15.0 + 1 + 1.41, the mean of its
+// realizations' chi2 at the chosen 0.316 and their sd) spans 0.26 to the range's bound 0.6.
+TEST(ProfileInterval, SpansTheValuesWithinTheThresholdAndCrossesLinearlyBeyond) {
+  const std::vector<std::pair<double, double>> tried{{0.8, 9.0}, {0.0, 10.0}, {0.4, 1.0}, {0.2, 4.0}, {0.6, 2.0}};
+  const ProfileInterval p = profile_interval(tried, 0.4, 3.0);
+  EXPECT_NEAR(p.lo, 0.4 - 0.2 * 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(p.hi, 0.6 + 0.2 * 1.0 / 7.0, 1e-12);
+  EXPECT_FALSE(p.lo_open || p.hi_open);
+  const ProfileInterval wide = profile_interval(tried, 0.4, 9.5);  // only 0.0 (10) above it
+  EXPECT_NEAR(wide.lo, 0.2 - 0.2 * 5.5 / 6.0, 1e-12);
+  EXPECT_DOUBLE_EQ(wide.hi, 0.8);
+  EXPECT_TRUE(wide.hi_open);
+  EXPECT_FALSE(wide.lo_open);
+  // The chosen value above the threshold is an end of its own.
+  const ProfileInterval alone = profile_interval(tried, 0.8, 0.5);
+  EXPECT_DOUBLE_EQ(alone.lo, 0.8);
+  EXPECT_DOUBLE_EQ(alone.hi, 0.8);
+  EXPECT_THROW(profile_interval(tried, 0.5, 3.0), std::invalid_argument);
+  const std::vector<std::pair<double, double>> case06{{0.0, 74.51}, {0.3, 9.253}, {0.3164, 15.17}, {0.4188, 15.95}, {0.6, 16.82}};
+  const ProfileInterval c = profile_interval(case06, 0.3164, 15.0 + 1.0 + 1.413);
+  EXPECT_NEAR(c.lo, 0.3 - 0.3 * (17.413 - 9.253) / (74.51 - 9.253), 1e-9);
+  EXPECT_DOUBLE_EQ(c.hi, 0.6);
+  EXPECT_TRUE(c.hi_open);
+  EXPECT_NEAR(searched_value_sd(case06, 0.3164, 15.0, 1.413), 0.5 * (c.hi - c.lo), 1e-12);
+  EXPECT_LT(fitted_value_sd(case06, 1.413), 0.05);  // the curvature through the lucky 9.25
+}
+
+// The sd the loop states, on chi2 = C/2 d^2 + noise of sd s, searched as the loop searches (wall
+// 2 s; the parabola's vertex run when s >= 1 and the value tried nearest it chosen; chi2 expected
+// there from the mean of four realizations), the truth at 0.5 and chi2's least at u0 = 0.5 + the
+// data's noise (sd sqrt(2 / C)), d = |u - u0| on a parabola. Where chi2 saturates (d = max(0,
+// u0 - 0.2 - u): every value above u0 - 0.2 fits as well, blind case06's end friction) or is flat
+// about u0 (d = max(0, |u - u0| - 0.15)), the curvature's sd covers the truth at one sd in 27% and
+// 60% of the datasets, searched_value_sd in 55% and 82% (seed 13, 3000 datasets: the values are
+// deterministic; the bounds leave 0.05-0.08 of margin); on a parabola it keeps the coverage of
+// fitted_value_sd at s = 0 (69%) and widens it at s = 4 from 71% to 82%: no wider than about 1.4
+// sd there.
+TEST(SearchedValueSd, CoversAValueOnAFlatProfileWhereTheCurvatureDoesNot) {
+  enum class Shape { parabola, flat, saturating };
+  auto coverage = [](double C, double s, Shape shape, bool profile) {
+    dem::Random rng(13);
+    int covered = 0, bounded = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+      const double u0 = 0.5 + std::sqrt(2.0 / C) * rng.normal();
+      auto chi2 = [&](double u) {
+        const double d = shape == Shape::parabola ? std::abs(u - u0)
+                         : shape == Shape::flat   ? std::max(0.0, std::abs(u - u0) - 0.15)
+                                                  : std::max(0.0, u0 - 0.2 - u);
+        return 0.5 * C * d * d + s * rng.normal();
+      };
+      std::vector<std::pair<double, double>> tried = searched_as_the_loop_searches(chi2, rng, 2.0 * s);
+      auto nearest = [&](double v) {
+        return *std::min_element(tried.begin(), tried.end(), [&](const auto& x, const auto& y) { return std::abs(x.first - v) < std::abs(y.first - v); });
+      };
+      std::pair<double, double> chosen = *std::min_element(tried.begin(), tried.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
+      if (const std::optional<double> p = s >= 1.0 ? parabola_minimum(tried) : std::nullopt) {
+        if (std::abs(nearest(*p).first - *p) >= 0.025) tried.emplace_back(*p, chi2(*p));
+        chosen = nearest(*p);
+      }
+      double reference = chosen.second;
+      for (int k = 0; k < 3; ++k) reference += chi2(chosen.first);
+      reference /= 4.0;
+      const double sd = profile ? searched_value_sd(tried, chosen.first, reference, s) : fitted_value_sd(tried, s);
+      if (!std::isfinite(sd)) continue;
+      ++bounded;
+      covered += std::abs(chosen.first - 0.5) < sd;
+    }
+    EXPECT_GT(bounded, 2000);
+    return static_cast<double>(covered) / bounded;
+  };
+  const double saturating_curvature = coverage(800.0, 1.5, Shape::saturating, false);
+  const double saturating_profile = coverage(800.0, 1.5, Shape::saturating, true);
+  const double flat_curvature = coverage(800.0, 1.5, Shape::flat, false), flat_profile = coverage(800.0, 1.5, Shape::flat, true);
+  const double parabola_0 = coverage(800.0, 0.0, Shape::parabola, true), parabola_4 = coverage(800.0, 4.0, Shape::parabola, true);
+  std::printf("coverage at one sd, s 1.5: saturating: curvature %.3f, profile %.3f; flat: curvature %.3f, profile %.3f; "
+              "parabola, profile: s 0 %.3f (curvature %.3f), s 4 %.3f (curvature %.3f)\n",
+              saturating_curvature, saturating_profile, flat_curvature, flat_profile, parabola_0, coverage(800.0, 0.0, Shape::parabola, false),
+              parabola_4, coverage(800.0, 4.0, Shape::parabola, false));
+  EXPECT_LT(saturating_curvature, 0.35);
+  EXPECT_GT(saturating_profile, 0.5);
+  EXPECT_LT(flat_curvature, 0.65);
+  EXPECT_GT(flat_profile, 0.75);
+  EXPECT_NEAR(parabola_0, 0.68, 0.06);
+  EXPECT_LT(parabola_4, 0.88);
+}
+
 // A candidate is judged against the best of the null runs, not the base run: one that beats the
 // base run (chi2 30) but not the best base realization (22) by ln 12 = 2.48 is not accepted, nor one
 // whose held-out tests are worse than the null's best; one that beats both is, and is within the

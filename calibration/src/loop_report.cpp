@@ -60,6 +60,12 @@ std::string f4(double v) {
   return os.str();
 }
 
+// "lo - hi", an open end (no value tried beyond it rose above the threshold) marked as such.
+std::string interval_text(const ProfileInterval& in) {
+  if (!std::isfinite(in.lo) || !std::isfinite(in.hi)) return "-";
+  return f4(in.lo) + (in.lo_open ? " (open)" : "") + " - " + f4(in.hi) + (in.hi_open ? " (open)" : "");
+}
+
 // Pooled over the tests: the root of the mean square of one relative figure per test, in percent.
 double pooled_percent(const LoopRun& r, double CurveResidual::*relative) {
   double s = 0.0;
@@ -100,6 +106,9 @@ json to_json(const LoopOutcome& o) {
     for (const auto& [v, c] : f.path) path.push_back({v, c});
     fits.push_back({{"effect", f.effect}, {"parameter", f.parameter}, {"value", f.value}, {"sigma", or_null(f.sigma)},
                     {"sigma_curvature", or_null(f.sigma_curvature)}, {"chi2_scatter_sd", or_null(f.chi2_scatter_sd)},
+                    {"profile_interval", {{"low", or_null(f.interval.lo)}, {"high", or_null(f.interval.hi)},
+                                          {"low_open", f.interval.lo_open}, {"high_open", f.interval.hi_open},
+                                          {"chi2_reference", or_null(f.chi2_reference)}}},
                     {"strength_scale", f.strength_scale}, {"E_c_scale", f.E_scale}, {"bic", f.bic}, {"delta_bic", f.delta_bic},
                     {"null_chi2", f.null_chi2}, {"null_held_out_chi2", f.null_held_out_chi2},
                     {"held_out_better", f.held_out_better}, {"within_noise", f.within_noise}, {"accepted", f.accepted},
@@ -240,13 +249,15 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
        << "noise when its chi2 with its own scatter (four realizations at its value) is below the 95% point; it is attributed "
        << "only with a bounded sd (sd -: its least chi2 lies on its range's bound, and names no value). A value's sd is "
        << "the chi2 curvature's (Delta chi2 = 1) widened by the scatter of chi2 between realizations (sd s): x sqrt(1 + s) "
-       << "(calibration::fitted_value_sd).\n\n"
-       << "| effect | value | sd | E_c x, strengths x | chi2 all (base " << f4(o.base.all.value) << ") | null chi2 all | chi2 held out (base "
-       << f4(o.base.held_out.value) << ") | null held out | delta BIC | accepted | chi2 with its own scatter | within noise |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       << "(calibration::fitted_value_sd), or half the interval of the values tried whose chi2 lies within 1 + s of the "
+       << "chi2 expected at the value (its run's, or its realizations' mean once run), when wider: a flat profile "
+       << "(calibration::profile_interval; an end marked open had no value beyond it rise above that).\n\n"
+       << "| effect | value | sd | interval | E_c x, strengths x | chi2 all (base " << f4(o.base.all.value) << ") | null chi2 all | chi2 held out (base "
+       << f4(o.base.held_out.value) << ") | null held out | delta BIC | accepted | chi2 with its own scatter | within noise |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const CandidateFit& f : o.fits)
       md << "| " << f.effect << " | " << f4(f.value) << " | " << (std::isfinite(f.sigma) ? f4(f.sigma) : "-")
          << (std::isfinite(f.sigma_curvature) ? " (curvature " + f4(f.sigma_curvature) + ", s " + f4(f.chi2_scatter_sd) + ")" : std::string())
-         << " | " << f4(f.E_scale) << ", " << f4(f.strength_scale) << " | " << f4(f.run.all.value) << " | " << f4(f.null_chi2) << " | "
+         << " | " << interval_text(f.interval) << " | " << f4(f.E_scale) << ", " << f4(f.strength_scale) << " | " << f4(f.run.all.value) << " | " << f4(f.null_chi2) << " | "
          << f4(f.run.held_out.value) << " | " << f4(f.null_held_out_chi2) << " | " << f4(f.delta_bic) << " | "
          << (f.accepted ? "yes" : "no") << " | " << (f.own_scatter_chi2.empty() ? "-" : f4(f.own_scatter_chi2.front())) << " | "
          << (f.within_noise ? "yes" : "no") << " |\n";

@@ -628,7 +628,7 @@ private:
       return true;
     };
     // The search's wall height: twice chi2's scatter between the base's realizations.
-    const double chi2_sd = chi2_scatter_sd(realizations_, noise_);
+    const double chi2_sd = chi2_scatter(realizations_, noise_).sd;
     const double wall = std::isfinite(chi2_sd) ? 2.0 * chi2_sd : 0.0;
     // First value: where the trace's projection puts it (amplitude a of the probe's signature,
     // linear in the parameter for a first guess); then next_search_values.
@@ -670,27 +670,44 @@ private:
       f.search.emplace_back(t.u, t.chi2);
     }
     std::sort(f.path.begin(), f.path.end());
-    set_sigma(f, chi2_sd);  // the base's scatter until its own is measured
+    set_sigma(f, chi2_sd, f.run.fit.value);  // the base's scatter until its own is measured
     return f;
   }
 
-  // The sd of the fit tests' chi2 over realizations, each scored with `noise` (the search's).
-  double chi2_scatter_sd(std::vector<LoopRun> runs, const Noise& noise) const {
+  // The mean and sd of the fit tests' chi2 over realizations, each scored with `noise` (the search's).
+  struct Chi2Scatter {
+    double mean = NAN, sd = NAN;
+  };
+  Chi2Scatter chi2_scatter(std::vector<LoopRun> runs, const Noise& noise) const {
     std::vector<double> chi2;
     for (LoopRun& r : runs) {
       score(r, noise);
       chi2.push_back(r.fit.value);
     }
-    return std::sqrt(sample_moments(chi2).variance);  // NaN for fewer than two
+    const auto m = sample_moments(chi2);
+    return {m.mean, std::sqrt(m.variance)};  // sd NaN for fewer than two
   }
 
-  // f.sigma from its search (fitted_value_sd) with chi2's scatter `s`, in the parameter's units.
-  void set_sigma(CandidateFit& f, double s) const {
+  // f.sigma from its search with chi2's scatter `s` about `reference` (chi2 expected at the
+  // value), in the parameter's units: fitted_value_sd, or half the profile_interval where chi2
+  // stays within 1 + s of the reference, whichever is wider; NaN (not bounded) as the former.
+  void set_sigma(CandidateFit& f, double s, double reference) const {
     const bool log_scale = effect_candidate(f.effect).log_scale;
     auto to_value = [&](double su) { return log_scale ? f.value * su : su; };
+    auto from_u = [&](double u) { return log_scale ? std::exp(u) : u; };
+    const double s0 = std::isfinite(s) ? s : 0.0;
     f.chi2_scatter_sd = s;
+    f.chi2_reference = reference;
     f.sigma_curvature = to_value(curvature_sd(f.search));
-    f.sigma = to_value(fitted_value_sd(f.search, std::isfinite(s) ? s : 0.0));
+    const double u_value = log_scale ? std::log(f.value) : f.value;
+    const double u_chosen = std::min_element(f.search.begin(), f.search.end(), [&](const auto& x, const auto& y) {
+                              return std::abs(x.first - u_value) < std::abs(y.first - u_value);
+                            })->first;
+    f.sigma = to_value(searched_value_sd(f.search, u_chosen, reference, s0));
+    ProfileInterval in = profile_interval(f.search, u_chosen, reference + 1.0 + s0);
+    in.lo = from_u(in.lo);
+    in.hi = from_u(in.hi);
+    f.interval = in;
   }
 
   // Whether the residual an accepted candidate leaves is noise, asked with its own noise: the
@@ -729,8 +746,10 @@ private:
       f.own_scatter_chi2.push_back(r.all.value);
     }
     f.within_noise = f.own_scatter_chi2.front() <= chi_square_95(runs.front().all.segments);
-    // chi2's own scatter at the value, each realization scored as the search scored its values.
-    set_sigma(f, chi2_scatter_sd(runs, noise_));
+    // chi2's own scatter at the value and its mean there, each realization scored as the search
+    // scored its values.
+    const Chi2Scatter at_value = chi2_scatter(runs, noise_);
+    set_sigma(f, at_value.sd, at_value.mean);
   }
 
   void add() {
@@ -895,6 +914,38 @@ std::optional<double> parabola_minimum(const std::vector<std::pair<double, doubl
 double fitted_value_sd(const std::vector<std::pair<double, double>>& tried, double chi2_scatter_sd) {
   if (!(chi2_scatter_sd >= 0.0)) throw std::invalid_argument("fitted_value_sd: the scatter of chi2 must be >= 0");
   return curvature_sd(tried) * std::sqrt(1.0 + chi2_scatter_sd);
+}
+
+ProfileInterval profile_interval(const std::vector<std::pair<double, double>>& tried, double u_chosen, double threshold) {
+  std::vector<std::pair<double, double>> by_u = tried;
+  std::sort(by_u.begin(), by_u.end());
+  const auto chosen = std::find_if(by_u.begin(), by_u.end(), [&](const auto& t) { return t.first == u_chosen; });
+  if (chosen == by_u.end()) throw std::invalid_argument("profile_interval: the chosen value was not tried");
+  std::size_t first = static_cast<std::size_t>(chosen - by_u.begin()), last = first;
+  for (std::size_t i = 0; i < by_u.size(); ++i)
+    if (by_u[i].second <= threshold) {
+      first = std::min(first, i);
+      last = std::max(last, i);
+    }
+  // From an end inside (chi2 at or below the threshold) towards the value beyond it (above).
+  auto crossing = [&](std::size_t in, std::size_t out) {
+    const auto [u_in, f_in] = by_u[in];
+    const auto [u_out, f_out] = by_u[out];
+    if (!(f_in <= threshold)) return u_in;  // the chosen value itself above it
+    return u_in + (u_out - u_in) * (threshold - f_in) / (f_out - f_in);
+  };
+  ProfileInterval p;
+  p.lo_open = first == 0;
+  p.hi_open = last + 1 == by_u.size();
+  p.lo = p.lo_open ? by_u[first].first : crossing(first, first - 1);
+  p.hi = p.hi_open ? by_u[last].first : crossing(last, last + 1);
+  return p;
+}
+
+double searched_value_sd(const std::vector<std::pair<double, double>>& tried, double u_chosen, double reference, double chi2_scatter_sd) {
+  const double curvature = fitted_value_sd(tried, chi2_scatter_sd);
+  if (!std::isfinite(curvature)) return NAN;
+  return std::max(curvature, profile_interval(tried, u_chosen, reference + 1.0 + chi2_scatter_sd).half_width());
 }
 
 void judge_candidate(CandidateFit& f, const std::vector<LoopRun>& null, int segments, bool has_held_out) {

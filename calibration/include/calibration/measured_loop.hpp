@@ -40,7 +40,8 @@
 //    search that keeps the best of its values keeps the best of as many realizations, and a
 //    candidate must not win by the extra re-fit of the scales alone), all with the base's scatter.
 //    The value's sd is chi2's curvature along the search widened by chi2's own scatter between
-//    realizations (fitted_value_sd). A candidate is attributed only when it lowers the BIC, does not worsen the held-out tests, and
+//    realizations (fitted_value_sd), or half the span of the values tried that chi2 does not tell
+//    from it (profile_interval) where chi2 is flatter than its curvature says (searched_value_sd). A candidate is attributed only when it lowers the BIC, does not worsen the held-out tests, and
 //    leaves a residual its own noise explains (chi2 with the scatter of four realizations at its
 //    value below the 95% point: an effect can change the model's chaos); otherwise the loop says
 //    "unexplained" and shows the best partial candidate.
@@ -130,6 +131,23 @@ struct LoopRun {
 // read a modulus: what the laboratory nu's term of chi2 and the report read.
 std::optional<double> unconfined_gauge_nu(const LoopRun& r);
 
+// The values of u a search cannot tell from the chosen one: the span of every value tried whose
+// chi2 lies at or below `threshold` (with u_chosen, itself tried), each end carried by linear
+// interpolation to where chi2 crosses the threshold on the way to the next value tried beyond it;
+// an end with no value beyond it that rises above the threshold is open (lo_open, hi_open: the
+// last value tried there, the search's range's bound or not). The loop reads it with threshold =
+// the chosen value's chi2 + 1 + s (Delta chi2's unit widened by chi2's scatter, as fitted_value_sd
+// reads the curvature), and states half its width when that exceeds fitted_value_sd: chi2 can be
+// flat over much more than the curvature at the least says. (Blind end friction 0.5, stop 30:
+// chi2 9.3 at 0.30, 15.2 at the chosen 0.316, 15.9 at 0.42, 16.8 at the bound 0.6, s 1.4: the
+// curvature through the lucky 9.3 and the effect off (74.5) read 0.036, and 0.5 stood 5 sd off.)
+// Throws when u_chosen was not tried. (profile_interval is declared with curvature_sd below.)
+struct ProfileInterval {
+  double lo = NAN, hi = NAN;
+  bool lo_open = false, hi_open = false;
+  double half_width() const { return 0.5 * (hi - lo); }
+};
+
 struct CandidateScore {
   std::string effect, parameter;
   double probe = 0.0;
@@ -140,11 +158,16 @@ struct CandidateScore {
 struct CandidateFit {
   std::string effect, parameter;
   double value = 0.0;
-  // 1-sd of the value (NaN: not bounded): fitted_value_sd of the search with the model's scatter
+  // 1-sd of the value (NaN: not bounded): searched_value_sd of the search with the model's scatter
   // of chi2 at the value (its own realizations when accepted, else the base's).
   double sigma = NAN;
   double sigma_curvature = NAN;      // the part of the data's noise alone (Delta chi2 = 1)
   double chi2_scatter_sd = NAN;      // the sd of chi2 on the fit tests between realizations
+  // The values the search does not tell from the chosen one (profile_interval, in the parameter's
+  // units), at chi2 = chi2_reference + 1 + chi2_scatter_sd: the chosen run's chi2, or the mean
+  // over its realizations once they are run. sigma is at least half its width.
+  ProfileInterval interval;
+  double chi2_reference = NAN;
   double strength_scale = 1.0;       // of c and T at the value, relative to the base fit
   double E_scale = 1.0;              // of E_c at the value, relative to the base fit
   LoopRun run;                       // at the fitted value
@@ -230,6 +253,11 @@ std::vector<double> next_search_values(const std::vector<std::pair<double, doubl
 // NaN when the best has no neighbour on one side or the curvature is not positive.
 double curvature_sd(const std::vector<std::pair<double, double>>& tried);
 double fitted_value_sd(const std::vector<std::pair<double, double>>& tried, double chi2_scatter_sd);
+ProfileInterval profile_interval(const std::vector<std::pair<double, double>>& tried, double u_chosen, double threshold);
+// The sd the loop states for the value u_chosen of a search (tried as above): fitted_value_sd with
+// chi2's scatter s, or half the profile_interval at reference + 1 + s when that is wider, where
+// reference is chi2 expected at the value; NaN (not bounded) where fitted_value_sd is.
+double searched_value_sd(const std::vector<std::pair<double, double>>& tried, double u_chosen, double reference, double chi2_scatter_sd);
 
 // Where a search's values put the least chi2 when chi2 scatters between realizations (sd s at one
 // value): the vertex of the least-squares parabola through the best of `tried` ((u, chi2) as
