@@ -11,8 +11,10 @@
 # strengths that bound is near 3x. Case 14 plants machine compliance at 1.5: case02's 0.5 was
 # 2.8 until stop 28 (the ratio was read against the quick specimen's seating modulus, 14.7 against
 # 82.8 GPa) and is a weak compliance now.
-# ~6 min a case on 2 cores (the 300-sphere specimen).
+# ~6 min a case on 2 cores (the 300-sphere specimen). BLIND_LOOP_FLAGS, when set, is passed to the
+# loop (e.g. BLIND_LOOP_FLAGS="--realizations bond-order").
 set -euo pipefail
+loop_flags=${BLIND_LOOP_FLAGS:-}
 out=${1:?usage: scripts/blind-study.sh OUT [BIN_DIR]}
 bin=${2:-$(dirname "$0")/../build/bin}
 only=("${@:3}")
@@ -51,7 +53,7 @@ for c in "${cases[@]}"; do
   resume=""
   [ -f "$out/loops/$id/history.jsonl" ] && resume="--resume"
   if ! { [ -f "$out/loops/$id/report.json" ] || "$bin/verify" --suite measured --quick --data "$out/data/$id" \
-           --out "$out/loops/$id" $resume > "$out/loops/$id.log" 2>&1; }; then
+           --out "$out/loops/$id" $resume $loop_flags > "$out/loops/$id.log" 2>&1; }; then
     echo "| $id | $planted $args | loop failed: $(tail -1 "$out/loops/$id.log") | | | | | | | |" >> "$out/summary.md"
     continue
   fi
