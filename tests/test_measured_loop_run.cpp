@@ -59,6 +59,8 @@ double error_after(const LoopOutcome& o) { return to_json(o)["error_after_rms_pe
 // Measured at stop 28 it FAILS on the sd: explained, machine compliance 1.148 +- 0.436 (29% of the
 // ratio), within 2 sd and a 3x cut or more; the ram E and the gauge nu of the realizations at the
 // fitted value scatter widely (13-29 GPa, 0.28-0.55: verification/results/measured_loop_blind_study.md).
+// Stop 31, with the sd read from chi2's profile as well (searched_value_sd): still named, within
+// 2 sd, and still failing on the sd alone, 0.467 (31%); 6.1 min alone on 2 cores.
 // ~25 model runs, 10.4 min alone on 2 cores and over the 15-min limit beside the rest of the suite
 // (CI of stop 26): label `slow` with the other blind cases (`ctest --test-dir build -L slow`).
 TEST(MeasuredLoopSlow, NamesAPlantedMachineComplianceRecoversItAndCutsTheError) {
