@@ -589,11 +589,9 @@ private:
 
   CandidateFit fit_candidate(const CandidateScore& sc) {
     const EffectCandidate& c = effect_candidate(sc.effect);
-    auto to_u = [&](double v) { return c.log_scale ? std::log(v) : v; };
-    auto from_u = [&](double u) { return c.log_scale ? std::exp(u) : u; };
     // Values closer than min_step to one tried are not tried: the chi2 of a chaotic specimen is
     // noisy (the base's realizations differ by several units), so near values tell nothing apart.
-    const double ulo = to_u(c.lo), uhi = to_u(c.hi), min_step = 0.05 * (uhi - ulo);
+    const double ulo = c.to_u(c.lo), uhi = c.to_u(c.hi), min_step = 0.05 * (uhi - ulo);
     struct Tried {
       double u, chi2;
       Scales scale;
@@ -603,7 +601,7 @@ private:
     if (!c.log_scale) tried.push_back({ulo, o_.base.fit.value, Scales{}, o_.base});  // the effect off is the base
     // The trace's run at the probe is a value tried too.
     for (const auto& [effect, tr] : trace_runs_)
-      if (effect == c.effect) tried.push_back({to_u(c.probe), tr.second.fit.value, tr.first, tr.second});
+      if (effect == c.effect) tried.push_back({c.to_u(c.probe), tr.second.fit.value, tr.first, tr.second});
     // The scales at a new value start from those tried on either side, ln(scale) linear in u
     // between them (the nearest one's beyond them): the compensation of an effect by E_c and the
     // strengths grows with the effect.
@@ -623,7 +621,7 @@ private:
       for (const Tried& t : tried)
         if (std::abs(t.u - u) < 0.5 * min_step) return false;
       Scales scale = warm_start(u);
-      LoopRun r = at_value("add", c, from_u(u), scale, 2);
+      LoopRun r = at_value("add", c, c.from_u(u), scale, 2);
       tried.push_back({u, r.fit.value, scale, std::move(r)});
       return true;
     };
@@ -633,7 +631,7 @@ private:
     // First value: where the trace's projection puts it (amplitude a of the probe's signature,
     // linear in the parameter for a first guess); then next_search_values.
     const double a = std::max(sc.projection.amplitude, 0.05);
-    const double u_probe = to_u(c.probe), u_start = c.log_scale ? u_probe + std::log(a) : ulo + a * (u_probe - ulo);
+    const double u_probe = c.to_u(c.probe), u_start = c.log_scale ? u_probe + std::log(a) : ulo + a * (u_probe - ulo);
     try_u(u_start);
     auto search_points = [&] {
       std::vector<std::pair<double, double>> points;
@@ -661,12 +659,12 @@ private:
     CandidateFit f;
     f.effect = c.effect;
     f.parameter = c.parameter;
-    f.value = from_u(best->u);
+    f.value = c.from_u(best->u);
     f.strength_scale = best->scale.strength;
     f.E_scale = best->scale.E;
     f.run = best->run;
     for (const Tried& t : tried) {
-      f.path.emplace_back(from_u(t.u), t.chi2);
+      f.path.emplace_back(c.from_u(t.u), t.chi2);
       f.search.emplace_back(t.u, t.chi2);
     }
     std::sort(f.path.begin(), f.path.end());
@@ -692,21 +690,20 @@ private:
   // value), in the parameter's units: fitted_value_sd, or half the profile_interval where chi2
   // stays within 1 + s of the reference, whichever is wider; NaN (not bounded) as the former.
   void set_sigma(CandidateFit& f, double s, double reference) const {
-    const bool log_scale = effect_candidate(f.effect).log_scale;
-    auto to_value = [&](double su) { return log_scale ? f.value * su : su; };
-    auto from_u = [&](double u) { return log_scale ? std::exp(u) : u; };
+    const EffectCandidate& c = effect_candidate(f.effect);
+    auto to_value = [&](double su) { return c.log_scale ? f.value * su : su; };  // an sd in u, near the value
     const double s0 = std::isfinite(s) ? s : 0.0;
     f.chi2_scatter_sd = s;
     f.chi2_reference = reference;
     f.sigma_curvature = to_value(curvature_sd(f.search));
-    const double u_value = log_scale ? std::log(f.value) : f.value;
+    const double u_value = c.to_u(f.value);
     const double u_chosen = std::min_element(f.search.begin(), f.search.end(), [&](const auto& x, const auto& y) {
                               return std::abs(x.first - u_value) < std::abs(y.first - u_value);
                             })->first;
     f.sigma = to_value(searched_value_sd(f.search, u_chosen, reference, s0));
-    ProfileInterval in = profile_interval(f.search, u_chosen, reference + 1.0 + s0);
-    in.lo = from_u(in.lo);
-    in.hi = from_u(in.hi);
+    ProfileInterval in = searched_value_interval(f.search, u_chosen, reference, s0);
+    in.lo = c.from_u(in.lo);
+    in.hi = c.from_u(in.hi);
     f.interval = in;
   }
 
@@ -942,10 +939,15 @@ ProfileInterval profile_interval(const std::vector<std::pair<double, double>>& t
   return p;
 }
 
+ProfileInterval searched_value_interval(const std::vector<std::pair<double, double>>& tried, double u_chosen, double reference,
+                                        double chi2_scatter_sd) {
+  return profile_interval(tried, u_chosen, reference + 1.0 + chi2_scatter_sd);
+}
+
 double searched_value_sd(const std::vector<std::pair<double, double>>& tried, double u_chosen, double reference, double chi2_scatter_sd) {
   const double curvature = fitted_value_sd(tried, chi2_scatter_sd);
   if (!std::isfinite(curvature)) return NAN;
-  return std::max(curvature, profile_interval(tried, u_chosen, reference + 1.0 + chi2_scatter_sd).half_width());
+  return std::max(curvature, searched_value_interval(tried, u_chosen, reference, chi2_scatter_sd).half_width());
 }
 
 void judge_candidate(CandidateFit& f, const std::vector<LoopRun>& null, int segments, bool has_held_out) {

@@ -7,6 +7,7 @@
 #include "dem/parameters.hpp"
 #include "dem/particles.hpp"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,9 @@ struct EffectCandidate {
   double probe;           // where the signature is computed
   bool log_scale;         // searched in ln(value) (a stiffness ratio spanning decades)
   std::string why_range;
+  // The search's coordinate u of a value, and back: the value itself, or its log (log_scale).
+  double to_u(double value) const { return log_scale ? std::log(value) : value; }
+  double from_u(double u) const { return log_scale ? std::exp(u) : u; }
 };
 
 // The catalogue's effects as loop candidates, in catalogue order.

@@ -255,8 +255,11 @@ double curvature_sd(const std::vector<std::pair<double, double>>& tried);
 double fitted_value_sd(const std::vector<std::pair<double, double>>& tried, double chi2_scatter_sd);
 ProfileInterval profile_interval(const std::vector<std::pair<double, double>>& tried, double u_chosen, double threshold);
 // The sd the loop states for the value u_chosen of a search (tried as above): fitted_value_sd with
-// chi2's scatter s, or half the profile_interval at reference + 1 + s when that is wider, where
-// reference is chi2 expected at the value; NaN (not bounded) where fitted_value_sd is.
+// chi2's scatter s, or half of searched_value_interval when that is wider: the profile_interval at
+// reference + 1 + s, reference the chi2 expected at the value; NaN (not bounded) where
+// fitted_value_sd is.
+ProfileInterval searched_value_interval(const std::vector<std::pair<double, double>>& tried, double u_chosen, double reference,
+                                        double chi2_scatter_sd);
 double searched_value_sd(const std::vector<std::pair<double, double>>& tried, double u_chosen, double reference, double chi2_scatter_sd);
 
 // Where a search's values put the least chi2 when chi2 scatters between realizations (sd s at one
