@@ -10,7 +10,8 @@
 # the error before over the floor a right model leaves (the report's "floor"), and at the weaker
 # strengths that bound is near 3x. Case 14 plants machine compliance at 1.5: case02's 0.5 was
 # 2.8 until stop 28 (the ratio was read against the quick specimen's seating modulus, 14.7 against
-# 82.8 GPa) and is a weak compliance now.
+# 82.8 GPa) and is a weak compliance now. Case 15 plants crack_closure (microcracks whose gaps close
+# over the first 1e-3 of strain, stop 32) at 0.3, beside case03's microcracks 0.3 (gaps 1e-4).
 # ~6 min a case on 2 cores (the 300-sphere specimen). BLIND_LOOP_FLAGS, when set, is passed to the
 # loop (e.g. BLIND_LOOP_FLAGS="--realizations bond-order").
 set -euo pipefail
@@ -34,6 +35,7 @@ cases=(
   "end_non_flatness|--effect end_non_flatness=0.0016"
   "bond_moments|--effect bond_moments=1.2"
   "machine_compliance|--effect machine_compliance=1.5"
+  "crack_closure|--effect crack_closure=0.3"
 )
 echo "| case | planted | verdict | effect found | value | sd | error before -> after (%) | floor before, after (%) | largest cut (before / floor) | wall (s) |" > "$out/summary.md"
 echo "|---|---|---|---|---|---|---|---|---|---|" >> "$out/summary.md"

@@ -228,6 +228,28 @@ TEST(Effects, MicrocracksGiveAConcaveToeThatConfinementCloses) {
   EXPECT_GT(confined_ratio, unconfined_ratio + 0.06);
 }
 
+// Gaps 10x wider (1e-3 of the bond length, the loop's crack_closure candidate) close over a toe
+// 10x longer. With 30% of the bonds open, the gauge modulus relative to the intact specimen's
+// (400 spheres, peak 60 MPa): gaps 1e-4 read 0.79 at 1-5 MPa and 0.93 at 15-25 MPa (closed);
+// gaps 1e-3 read 0.47 and 0.73, still closing (above 25 MPa this specimen is cracking).
+TEST(Effects, MicrocracksWithWiderGapsCloseOverALongerToe) {
+  const Parameters base_p = test_support::small_specimen();
+  Parameters narrow = base_p, wide = base_p;
+  narrow.effects["microcracks.fraction"] = wide.effects["microcracks.fraction"] = 0.3;
+  narrow.effects["microcracks.max_gap_strain"] = 1e-4;
+  wide.effects["microcracks.max_gap_strain"] = 1e-3;
+  const TestResult intact = uniaxial(base_p, 2e-3), n = uniaxial(narrow, 2e-3), w = uniaxial(wide, 2e-3);
+  auto ratio = [&](const TestResult& r, double lo, double hi) {
+    return modulus_between(r, lo, hi, true) / modulus_between(intact, lo, hi, true);
+  };
+  const double n_early = ratio(n, 1e6, 5e6), n_mid = ratio(n, 15e6, 25e6);
+  const double w_early = ratio(w, 1e6, 5e6), w_mid = ratio(w, 15e6, 25e6);
+  EXPECT_GT(n_mid, 0.88);               // the narrow gaps have closed by 15 MPa
+  EXPECT_LT(w_early, n_early - 0.15);   // more of the wide gaps are open at the start
+  EXPECT_LT(w_mid, n_mid - 0.1);        // and still closing at 15-25 MPa
+  EXPECT_GT(w_mid, w_early + 0.15);     // the modulus rising as they close: a concave toe
+}
+
 // A tilted end face: the platen takes load progressively, so at a given stress (20 MPa) the platen
 // strain lags the flat specimen's by about the tilt over the height (0.86 t / H on the 300-sphere
 // specimen), in proportion to the tilt (5 and 10 um: ratio 2.02), while the internal gauge's

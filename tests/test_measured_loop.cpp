@@ -647,7 +647,16 @@ TEST(Projection, ExplainsAScaledSignatureFullyAndAWrongWayOneNotAtAll) {
 
 TEST(EffectCandidates, EachSwitchesOnItsEffectAtItsProbeAndNoneAtItsLowerBound) {
   const dem::Parameters base;
-  ASSERT_EQ(effect_candidates().size(), dem::effect_catalogue().size());  // every effect is a candidate
+  for (const auto& e : dem::effect_catalogue()) {  // every effect is a candidate, and every variant an effect's
+    const auto& all = effect_candidates();
+    EXPECT_NE(std::find_if(all.begin(), all.end(), [&](const EffectCandidate& c) { return c.effect == e->name(); }), all.end())
+        << e->name();
+  }
+  for (const EffectCandidate& c : effect_candidates()) {
+    const auto& cat = dem::effect_catalogue();
+    EXPECT_NE(std::find_if(cat.begin(), cat.end(), [&](const auto& e) { return e->name() == c.catalogue_effect(); }), cat.end())
+        << c.effect;
+  }
   for (const EffectCandidate& c : effect_candidates()) {
     ASSERT_LT(c.lo, c.probe) << c.effect;
     ASSERT_LT(c.probe, c.hi) << c.effect;
@@ -657,7 +666,7 @@ TEST(EffectCandidates, EachSwitchesOnItsEffectAtItsProbeAndNoneAtItsLowerBound) 
       EXPECT_EQ(on.platens.friction, c.probe);
       continue;
     }
-    EXPECT_NE(std::find(active.begin(), active.end(), c.effect), active.end()) << c.effect;
+    EXPECT_NE(std::find(active.begin(), active.end(), c.catalogue_effect()), active.end()) << c.effect;
     if (!c.log_scale) {
       EXPECT_TRUE(dem::active_effects(with_effect(base, c, c.lo, 80e9)).empty()) << c.effect;
     }
@@ -667,6 +676,12 @@ TEST(EffectCandidates, EachSwitchesOnItsEffectAtItsProbeAndNoneAtItsLowerBound) 
   const double A = M_PI * 0.25 * base.specimen.diameter * base.specimen.diameter;
   EXPECT_NEAR(k.effects.at("machine_compliance.stiffness_N_per_m"), 80e9 * A / (base.specimen.height * 0.5), 1.0);
   EXPECT_THROW(effect_candidate("no_such_effect"), dem::InputError);
+  // crack_closure is microcracks with gaps 10x the effect's default, at the fraction searched.
+  const dem::Parameters cc = with_effect(base, effect_candidate("crack_closure"), 0.25, 80e9);
+  EXPECT_EQ(cc.effects.at("microcracks.fraction"), 0.25);
+  EXPECT_EQ(cc.effects.at("microcracks.max_gap_strain"), 1e-3);
+  const dem::Parameters mc = with_effect(base, effect_candidate("microcracks"), 0.25, 80e9);
+  EXPECT_EQ(mc.effects.count("microcracks.max_gap_strain"), 0u);  // the effect's default, 1e-4
 }
 
 namespace {

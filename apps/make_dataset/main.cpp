@@ -106,6 +106,10 @@ int main(int argc, char** argv) {
       if (!(v >= c.lo && v <= c.hi))
         throw dem::InputError("make-dataset: --effect " + e + ": " + c.parameter + " valid [" + std::to_string(c.lo) + ", " +
                               std::to_string(c.hi) + "]");
+      for (const auto& [other, w] : planted)
+        if (other->catalogue_effect() == c.catalogue_effect())
+          throw dem::InputError("make-dataset: --effect " + e + ": " + other->effect + " already sets effect " +
+                                c.catalogue_effect() + "; plant one of them");
       planted.emplace_back(&c, v);
     }
     const dem::Particles packing = dem::make_specimen(p);

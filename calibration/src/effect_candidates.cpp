@@ -12,20 +12,25 @@ namespace calibration {
 const std::vector<EffectCandidate>& effect_candidates() {
   static const std::vector<EffectCandidate> all = {
       {"bond_strength", "lognormal_cv", 0.0, 1.0, 0.3, false,
-       "coefficient of variation of the bonds' strengths; above 1 most bonds are far weaker than the mean"},
+       "coefficient of variation of the bonds' strengths; above 1 most bonds are far weaker than the mean", ""},
       {"microcracks", "fraction", 0.0, 0.6, 0.2, false,
        "fraction of bonds open at the start (gaps up to the effect's default 1e-4 of the bond length); "
-       "above 0.6 the specimen is no longer a bonded rock"},
+       "above 0.6 the specimen is no longer a bonded rock", ""},
+      {"crack_closure", "fraction", 0.0, 0.6, 0.2, false,
+       "fraction of bonds open at the start with gaps up to 1e-3 of the bond length, closing over the first "
+       "~1e-3 of axial strain (granite's crack-closure toe, to about a fifth of its peak); above 0.6 the "
+       "specimen is no longer a bonded rock",
+       "microcracks"},
       {"machine_compliance", "compliance_ratio", 0.01, 3.0, 0.3, true,
-       "k_specimen / k_machine: from a stiff frame (1%) to one three times softer than the specimen"},
+       "k_specimen / k_machine: from a stiff frame (1%) to one three times softer than the specimen", ""},
       {"end_non_flatness", "relief_per_height", 0.0, 2e-3, 5e-4, false,
-       "peak-to-valley relief of each end over the specimen height; ISRM asks for 0.02 mm on 50 mm (4e-4)"},
-      {"end_friction", "platen_friction", 0.0, 0.6, 0.3, false, "Coulomb coefficient of steel on rock, 0 to 0.6"},
+       "peak-to-valley relief of each end over the specimen height; ISRM asks for 0.02 mm on 50 mm (4e-4)", ""},
+      {"end_friction", "platen_friction", 0.0, 0.6, 0.3, false, "Coulomb coefficient of steel on rock, 0 to 0.6", ""},
       {"bond_moments", "moment_stiffness_factor", 0.0, 2.0, 1.0, false,
-       "beta_b = beta_t: 1 is a beam of the bond's section, 2 twice as stiff"},
+       "beta_b = beta_t: 1 is a beam of the bond's section, 2 twice as stiff", ""},
       {"rolling_resistance", "rolling_friction", 0.0, 0.6, 0.2, false,
        "mu_r of broken contacts: 0 rolls freely, ~0.1-0.5 the range that models grain shape in bonded-particle "
-       "models of rock and sand; beyond 0.6 a contact resists rolling more than most grains slide"},
+       "models of rock and sand; beyond 0.6 a contact resists rolling more than most grains slide", ""},
   };
   return all;
 }
@@ -37,6 +42,15 @@ const EffectCandidate& effect_candidate(const std::string& effect) {
   for (const EffectCandidate& c : effect_candidates()) list += (list.empty() ? "" : ", ") + c.effect;
   throw dem::InputError("unknown effect '" + effect + "' (valid: " + list + ")");
 }
+
+// Granite cored from depth carries stress-relief cracks that close in the first part of an
+// unconfined test (Walsh 1965; Martin & Chandler 1994 for Lac du Bonnet), up to a stress of the
+// order of a fifth of its strength: ~40 MPa at a modulus of 60-70 GPa, an axial strain of ~6e-4.
+// A gap e D_0 closes when its bond has shortened by e, so gaps drawn on [0, 1e-3] close over such
+// a toe, whatever the specimen's strength; the microcracks effect's default, 1e-4, closes within
+// the first ~8 MPa. The figure is the literature's order, the same on every dataset; it was chosen
+// after the measured LdB curves' toe had been seen (README), so those curves are no blind test of it.
+const double crack_closure_max_gap_strain = 1e-3;
 
 namespace {
 // An effect's key in SI, checked against what the catalogue declares (a renamed key must not be
@@ -65,6 +79,9 @@ dem::Parameters with_effect(const dem::Parameters& base, const EffectCandidate& 
     set_key(p, e, "lognormal_cv", v);
   } else if (e == "microcracks") {
     set_key(p, e, "fraction", v);
+  } else if (e == "crack_closure") {
+    set_key(p, c.catalogue_effect(), "fraction", v);
+    set_key(p, c.catalogue_effect(), "max_gap_strain", crack_closure_max_gap_strain);
   } else if (e == "machine_compliance") {
     const double area = M_PI * 0.25 * p.specimen.diameter * p.specimen.diameter;
     set_key(p, e, "stiffness_N_per_m", specimen_E * area / (p.specimen.height * v));

@@ -14,20 +14,27 @@
 namespace calibration {
 
 struct EffectCandidate {
-  std::string effect;     // name in the catalogue
+  std::string effect;     // the candidate's name: its catalogue effect's, or a variant's (crack_closure)
   std::string parameter;  // the loop's parameter, with its unit
   double lo, hi;          // its range (lo: the effect off)
   double probe;           // where the signature is computed
   bool log_scale;         // searched in ln(value) (a stiffness ratio spanning decades)
   std::string why_range;
+  std::string variant_of;  // the catalogue effect a variant sets (empty: `effect` itself)
+  const std::string& catalogue_effect() const { return variant_of.empty() ? effect : variant_of; }
   // The search's coordinate u of a value, and back: the value itself, or its log (log_scale).
   double to_u(double value) const { return log_scale ? std::log(value) : value; }
   double from_u(double u) const { return log_scale ? std::exp(u) : u; }
 };
 
-// The catalogue's effects as loop candidates, in catalogue order.
+// The catalogue's effects as loop candidates, in catalogue order, and the variants: one effect
+// searched along another of its keys' regimes (crack_closure: microcracks whose gaps close over the
+// toe of granite's curve, where microcracks' own default gaps close within its first 1e-4 of strain).
 const std::vector<EffectCandidate>& effect_candidates();
 const EffectCandidate& effect_candidate(const std::string& effect);  // throws InputError if unknown
+
+// The largest gap, over the bond length, of crack_closure's open bonds (effect_candidates.cpp says why).
+extern const double crack_closure_max_gap_strain;
 
 // The specimen's E that the compliance ratio is against: the elastic probe's (platen measure) with
 // `p`'s E_c and K_s/K_n on `packing` (a pure function: `jobs` changes nothing but the time). It must
