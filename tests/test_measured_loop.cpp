@@ -622,6 +622,18 @@ TEST(JudgeCandidate, BeatsTheBestOfTheNullRunsNotTheBaseRun) {
   EXPECT_THROW(judge_candidate(f, {}, 12, true), std::invalid_argument);
 }
 
+// The residual an accepted candidate leaves is noise when the mean of its realizations' chi2 is at
+// most one realization's 95% point (23.67 for 14 segments), not when its selected (first) run's is:
+// the LdB quick end friction's 29.9, 48.7, 53.0, 34.4 against 38.89 for 26 segments.
+TEST(WithinOwnNoise, ReadsTheMeanOfTheRealizationsNotTheSelectedRun) {
+  EXPECT_FALSE(within_own_noise({29.9, 48.7, 53.0, 34.4}, 26));  // mean 41.5
+  EXPECT_TRUE(within_own_noise({36.0, 29.4, 38.5, 34.4}, 26));   // mean 34.6
+  EXPECT_TRUE(within_own_noise({17.0, 26.7, 17.4, 25.5}, 14));   // 21.65: two above, the mean below
+  EXPECT_FALSE(within_own_noise({22.0, 25.0, 24.0, 24.0}, 14));  // 23.75: the first below, the mean above
+  EXPECT_TRUE(within_own_noise({chi_square_95(14)}, 14));  // at the point itself
+  EXPECT_THROW(within_own_noise({}, 14), std::invalid_argument);
+}
+
 TEST(ChiSquare, NinetyFivePercentPointMatchesTheTable) {
   // Tables: 3.841 (1), 18.307 (10), 43.773 (30); Wilson-Hilferty is within 2.5% at n = 1.
   EXPECT_NEAR(chi_square_95(1), 3.841, 0.025 * 3.841);

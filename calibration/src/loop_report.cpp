@@ -66,6 +66,16 @@ std::string interval_text(const ProfileInterval& in) {
   return f4(in.lo) + (in.lo_open ? " (open)" : "") + " - " + f4(in.hi) + (in.hi_open ? " (open)" : "");
 }
 
+// "mean (selected, the others)": what within_own_noise reads, and each realization's chi2.
+std::string own_scatter_text(const std::vector<double>& chi2) {
+  double mean = 0.0;
+  for (double c : chi2) mean += c;
+  mean /= static_cast<double>(chi2.size());
+  std::string t = f4(mean) + " (";
+  for (std::size_t k = 0; k < chi2.size(); ++k) t += (k ? ", " : "") + f4(chi2[k]);
+  return t + ")";
+}
+
 // Pooled over the tests: the root of the mean square of one relative figure per test, in percent.
 double pooled_percent(const LoopRun& r, double CurveResidual::*relative) {
   double s = 0.0;
@@ -246,7 +256,8 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
        << "The null each candidate is judged against: the lowest chi2 of the base's realizations at the fitted base (";
     for (std::size_t k = 0; k < o.base_realization_chi2.size(); ++k) md << (k ? ", " : "") << f4(o.base_realization_chi2[k]);
     md << ") and of the base at the candidate's scales, both with the base's scatter. An accepted candidate's residual is "
-       << "noise when its chi2 with its own scatter (four realizations at its value) is below the 95% point; it is attributed "
+       << "noise when the mean of its four realizations' chi2 at its value, each with their own scatter, is below the 95% "
+       << "point (calibration::within_own_noise: the selected run alone is the search's least, biased low); it is attributed "
        << "only with a bounded sd (sd -: its least chi2 lies on its range's bound, and names no value). A value's sd is "
        << "the chi2 curvature's (Delta chi2 = 1) widened by the scatter of chi2 between realizations (sd s): x sqrt(1 + s) "
        << "(calibration::fitted_value_sd), or half the interval of the values tried whose chi2 lies within 1 + s of the "
@@ -259,7 +270,7 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
          << (std::isfinite(f.sigma_curvature) ? " (curvature " + f4(f.sigma_curvature) + ", s " + f4(f.chi2_scatter_sd) + ")" : std::string())
          << " | " << interval_text(f.interval) << " | " << f4(f.E_scale) << ", " << f4(f.strength_scale) << " | " << f4(f.run.all.value) << " | " << f4(f.null_chi2) << " | "
          << f4(f.run.held_out.value) << " | " << f4(f.null_held_out_chi2) << " | " << f4(f.delta_bic) << " | "
-         << (f.accepted ? "yes" : "no") << " | " << (f.own_scatter_chi2.empty() ? "-" : f4(f.own_scatter_chi2.front())) << " | "
+         << (f.accepted ? "yes" : "no") << " | " << (f.own_scatter_chi2.empty() ? "-" : own_scatter_text(f.own_scatter_chi2)) << " | "
          << (f.within_noise ? "yes" : "no") << " |\n";
   }
   md << "\n## Error before and after (rms of the pre-peak residual over the measured peak)\n\nbefore "

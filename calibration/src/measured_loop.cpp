@@ -742,7 +742,7 @@ private:
       score(r, own);
       f.own_scatter_chi2.push_back(r.all.value);
     }
-    f.within_noise = f.own_scatter_chi2.front() <= chi_square_95(runs.front().all.segments);
+    f.within_noise = within_own_noise(f.own_scatter_chi2, runs.front().all.segments);
     // chi2's own scatter at the value and its mean there, each realization scored as the search
     // scored its values.
     const Chi2Scatter at_value = chi2_scatter(runs, noise_);
@@ -962,6 +962,14 @@ void judge_candidate(CandidateFit& f, const std::vector<LoopRun>& null, int segm
   f.held_out_better = !has_held_out || f.run.held_out.value < f.null_held_out_chi2;
   f.within_noise = f.run.all.value <= chi_square_95(f.run.all.segments);
   f.accepted = f.delta_bic < 0.0 && f.held_out_better;
+}
+
+bool within_own_noise(const std::vector<double>& own_scatter_chi2, int segments) {
+  if (own_scatter_chi2.empty()) throw std::invalid_argument("within_own_noise: no realization");
+  double mean = 0.0;
+  for (double c : own_scatter_chi2) mean += c;
+  mean /= static_cast<double>(own_scatter_chi2.size());
+  return mean <= chi_square_95(segments);
 }
 
 LoopOutcome run_measured_loop(const Dataset& data, const dem::Particles& packing, const LoopSettings& s, History& history,

@@ -180,7 +180,8 @@ struct CandidateFit {
   bool held_out_better = false;
   bool within_noise = false;         // chi2 below its 95% point (with its own scatter when accepted)
   // An accepted candidate's chi2 with its own scatter (four realizations at its value, the
-  // selected run first): the residual it leaves is noise when the first is below its 95% point.
+  // selected run first): the residual it leaves is noise when their mean is below the 95% point
+  // (within_own_noise).
   std::vector<double> own_scatter_chi2;
   bool accepted = false;
   std::vector<std::pair<double, double>> path;  // (value, chi2 on the fit tests)
@@ -283,6 +284,15 @@ std::optional<double> parabola_minimum(const std::vector<std::pair<double, doubl
 // (always, without held-out tests), within_noise (chi2 at most its 95% point) and accepted
 // (delta_bic < 0 and held_out_better).
 void judge_candidate(CandidateFit& f, const std::vector<LoopRun>& null, int segments, bool has_held_out);
+
+// Whether the residual an accepted candidate leaves is noise: the chi2 expected at its value, the
+// mean of its realizations' chi2 with their own scatter (`own_scatter_chi2`, the selected run
+// first), at most one realization's 95% point for `segments`. Not the selected run's alone: the
+// search kept it as the least of as many chaotic realizations as it tried values, so its chi2 is
+// biased low (stop 32: end friction on the LdB quick curves read 29.9 there and 48.7, 53.0, 34.4
+// on its three fresh realizations, against 38.9). The realizations share the measured curve's
+// noise, so their mean does not average it away: the threshold stays one realization's.
+bool within_own_noise(const std::vector<double>& own_scatter_chi2, int segments);
 
 // Whether an accepted candidate names a value: its sd is bounded by the search. A least chi2 on
 // its range's bound (the LdB curves with realizations that reorder the early failures: end
