@@ -252,6 +252,28 @@ TEST(ModelScatter, PoolsTheLateralStrainRelativeToItsMean) {
 // A curve's modulus over a window of its peak deviator is its slope, with no error on a straight
 // line and the textbook standard error on a line with alternating residuals; readings combine by
 // inverse variance; ln E's variance is the sample variance of the logs.
+// A computed curve weaker than the measured one is read over the same fractions of its own peak: a
+// rise straight at 50 GPa to 160 MPa of deviator, then at 10 GPa to its peak at 200 MPa, against a
+// measured peak of 400 MPa. Over 30-70% of 400 MPa (120-280) it reads the bend (~23 GPa); over
+// 30-70% of its own 200 MPa (60-140) its stiffness, 50 GPa. Stronger than the measured curve, it
+// is read over the measured window as curve_modulus reads it.
+TEST(ModulusEvidence, AWeakerComputedCurveIsReadBelowItsOwnPeak) {
+  std::vector<double> e, s;
+  const double p = 10e6;
+  for (int i = 0; i <= 200; ++i) {
+    const double q = 1e6 * i;
+    e.push_back(q <= 160e6 ? q / 50e9 : 160e6 / 50e9 + (q - 160e6) / 10e9);
+    s.push_back(q + p);
+  }
+  e.push_back(e.back() + 1e-4);  // past the peak
+  s.push_back(p + 150e6);
+  const double measured_window = curve_modulus(e, s, p, 0.3, 0.7, 400e6).E;
+  EXPECT_LT(measured_window, 30e9);
+  EXPECT_NEAR(computed_curve_modulus(e, s, p, 0.3, 0.7, 400e6).E, 50e9, 1e-6 * 50e9);
+  EXPECT_EQ(computed_curve_modulus(e, s, p, 0.3, 0.7, 150e6).E, curve_modulus(e, s, p, 0.3, 0.7, 150e6).E);
+  EXPECT_TRUE(std::isnan(computed_curve_modulus({}, {}, p, 0.3, 0.7, 400e6).E));
+}
+
 TEST(ModulusEvidence, SlopeOverTheWindowAndInverseVarianceMean) {
   const Curve c = linear_curve(50e9, 200e6, 10e6, 99);
   const CurveModulus m = curve_modulus(c.strain, c.sigma_1, 10e6, 0.3, 0.7);

@@ -426,11 +426,12 @@ private:
   }
 
   // The slope of test k's computed curve over the measured curve's linear segment (the stress range
-  // between toe_end_fraction and linear_end_fraction of its peak deviator).
+  // between toe_end_fraction and linear_end_fraction of its peak deviator), or over the same
+  // fractions of its own peak when that is lower (computed_curve_modulus).
   double model_curve_modulus(const LoopRun& r, std::size_t k) const {
     const Curve c = model_curve(r.points[k], gauge_);
     const double p = pressures_[k];
-    return curve_modulus(c.strain, c.sigma_1, p, toe_end_fraction, linear_end_fraction, d_.tests[scored_[k]].peak_sigma_1 - p).E;
+    return computed_curve_modulus(c.strain, c.sigma_1, p, toe_end_fraction, linear_end_fraction, d_.tests[scored_[k]].peak_sigma_1 - p).E;
   }
 
   // The step on ln E_c that the moduli ask for, from the mean of `runs` (realizations at one set of

@@ -33,6 +33,13 @@ CurveModulus curve_modulus(const std::vector<double>& strain, const std::vector<
   return m;
 }
 
+CurveModulus computed_curve_modulus(const std::vector<double>& strain, const std::vector<double>& sigma_1, double p,
+                                    double lo, double hi, double measured_q_peak) {
+  if (sigma_1.empty()) return {};
+  const double own_q_peak = *std::max_element(sigma_1.begin(), sigma_1.end()) - p;
+  return curve_modulus(strain, sigma_1, p, lo, hi, std::min(measured_q_peak, own_q_peak));
+}
+
 ModulusStep combine_modulus_readings(const std::vector<ModulusReading>& readings) {
   double w_sum = 0.0, wx_sum = 0.0;
   for (const ModulusReading& r : readings) {

@@ -40,6 +40,16 @@ struct CurveModulus {
 CurveModulus curve_modulus(const std::vector<double>& strain, const std::vector<double>& sigma_1, double p,
                            double lo = 0.4, double hi = 0.6, double q_peak = NAN);
 
+// A computed curve's modulus to compare with a measured one read over [lo, hi] of `measured_q_peak`:
+// over [lo, hi] of the lower of that peak and its own. A model weaker than the rock fails inside the
+// measured window, and its slope there reads its failure, not its stiffness (the LdB gauge reading,
+// stop 32: a bond-moments probe with peaks 112-417 MPa against the measured 184-489, straight to 90%
+// of its own peak, read soft there, and the step sent E_c up 1.26x on a model already 1.5x too
+// stiff). Over the same fractions of its own peak it is read where it is as far from failing as the
+// measured curve is over its window; a stronger model is read over the measured window as before.
+CurveModulus computed_curve_modulus(const std::vector<double>& strain, const std::vector<double>& sigma_1, double p,
+                                    double lo, double hi, double measured_q_peak);
+
 // One reading of ln(E measured / E computed) and its variance (non-finite readings are skipped).
 struct ModulusReading {
   double log_ratio = NAN;
