@@ -249,9 +249,6 @@ TEST(ModelScatter, PoolsTheLateralStrainRelativeToItsMean) {
   EXPECT_NEAR(m.lateral_point_variance[0][60], 2.0 * var_eps * l * l, 1e-9 * var_eps * l * l);
 }
 
-// A curve's modulus over a window of its peak deviator is its slope, with no error on a straight
-// line and the textbook standard error on a line with alternating residuals; readings combine by
-// inverse variance; ln E's variance is the sample variance of the logs.
 // A computed curve weaker than the measured one is read over the same fractions of its own peak: a
 // rise straight at 50 GPa to 160 MPa of deviator, then at 10 GPa to its peak at 200 MPa, against a
 // measured peak of 400 MPa. Over 30-70% of 400 MPa (120-280) it reads the bend (~23 GPa); over
@@ -274,6 +271,9 @@ TEST(ModulusEvidence, AWeakerComputedCurveIsReadBelowItsOwnPeak) {
   EXPECT_TRUE(std::isnan(computed_curve_modulus({}, {}, p, 0.3, 0.7, 400e6).E));
 }
 
+// A curve's modulus over a window of its peak deviator is its slope, with no error on a straight
+// line and the textbook standard error on a line with alternating residuals; readings combine by
+// inverse variance; ln E's variance is the sample variance of the logs.
 TEST(ModulusEvidence, SlopeOverTheWindowAndInverseVarianceMean) {
   const Curve c = linear_curve(50e9, 200e6, 10e6, 99);
   const CurveModulus m = curve_modulus(c.strain, c.sigma_1, 10e6, 0.3, 0.7);
@@ -649,6 +649,7 @@ TEST(JudgeCandidate, BeatsTheBestOfTheNullRunsNotTheBaseRun) {
 // the LdB quick end friction's 29.9, 48.7, 53.0, 34.4 against 38.89 for 26 segments.
 TEST(WithinOwnNoise, ReadsTheMeanOfTheRealizationsNotTheSelectedRun) {
   EXPECT_FALSE(within_own_noise({29.9, 48.7, 53.0, 34.4}, 26));  // mean 41.5
+  EXPECT_NEAR(own_scatter_mean({29.9, 48.7, 53.0, 34.4}), 41.5, 1e-12);
   EXPECT_TRUE(within_own_noise({36.0, 29.4, 38.5, 34.4}, 26));   // mean 34.6
   EXPECT_TRUE(within_own_noise({17.0, 26.7, 17.4, 25.5}, 14));   // 21.65: two above, the mean below
   EXPECT_FALSE(within_own_noise({22.0, 25.0, 24.0, 24.0}, 14));  // 23.75: the first below, the mean above

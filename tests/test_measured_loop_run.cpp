@@ -61,6 +61,7 @@ double error_after(const LoopOutcome& o) { return to_json(o)["error_after_rms_pe
 // fitted value scatter widely (13-29 GPa, 0.28-0.55: verification/results/measured_loop_blind_study.md).
 // Stop 31, with the sd read from chi2's profile as well (searched_value_sd): still named, within
 // 2 sd, and still failing on the sd alone, 0.467 (31%); 6.1 min alone on 2 cores.
+// Stop 32, with the own-noise test on the realizations' mean (within_own_noise): the same.
 // ~25 model runs, 10.4 min alone on 2 cores and over the 15-min limit beside the rest of the suite
 // (CI of stop 26): label `slow` with the other blind cases (`ctest --test-dir build -L slow`).
 TEST(MeasuredLoopSlow, NamesAPlantedMachineComplianceRecoversItAndCutsTheError) {

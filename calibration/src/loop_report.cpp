@@ -68,10 +68,7 @@ std::string interval_text(const ProfileInterval& in) {
 
 // "mean (selected, the others)": what within_own_noise reads, and each realization's chi2.
 std::string own_scatter_text(const std::vector<double>& chi2) {
-  double mean = 0.0;
-  for (double c : chi2) mean += c;
-  mean /= static_cast<double>(chi2.size());
-  std::string t = f4(mean) + " (";
+  std::string t = f4(own_scatter_mean(chi2)) + " (";
   for (std::size_t k = 0; k < chi2.size(); ++k) t += (k ? ", " : "") + f4(chi2[k]);
   return t + ")";
 }

@@ -965,12 +965,15 @@ void judge_candidate(CandidateFit& f, const std::vector<LoopRun>& null, int segm
   f.accepted = f.delta_bic < 0.0 && f.held_out_better;
 }
 
-bool within_own_noise(const std::vector<double>& own_scatter_chi2, int segments) {
+double own_scatter_mean(const std::vector<double>& own_scatter_chi2) {
   if (own_scatter_chi2.empty()) throw std::invalid_argument("within_own_noise: no realization");
   double mean = 0.0;
   for (double c : own_scatter_chi2) mean += c;
-  mean /= static_cast<double>(own_scatter_chi2.size());
-  return mean <= chi_square_95(segments);
+  return mean / static_cast<double>(own_scatter_chi2.size());
+}
+
+bool within_own_noise(const std::vector<double>& own_scatter_chi2, int segments) {
+  return own_scatter_mean(own_scatter_chi2) <= chi_square_95(segments);
 }
 
 LoopOutcome run_measured_loop(const Dataset& data, const dem::Particles& packing, const LoopSettings& s, History& history,

@@ -293,6 +293,8 @@ void judge_candidate(CandidateFit& f, const std::vector<LoopRun>& null, int segm
 // on its three fresh realizations, against 38.9). The realizations share the measured curve's
 // noise, so their mean does not average it away: the threshold stays one realization's.
 bool within_own_noise(const std::vector<double>& own_scatter_chi2, int segments);
+// The mean within_own_noise compares (throws on no realization); the report prints it.
+double own_scatter_mean(const std::vector<double>& own_scatter_chi2);
 
 // Whether an accepted candidate names a value: its sd is bounded by the search. A least chi2 on
 // its range's bound (the LdB curves with realizations that reorder the early failures: end
