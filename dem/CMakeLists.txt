@@ -7,7 +7,7 @@ add_library(dem
   src/contact_list.cpp
   src/effects.cpp
   ${effect_sources}
-  src/intact_bond_kernel.cpp
+  src/contact_kernel.cpp
   src/measurement.cpp
   src/neighbor_search.cpp
   src/packing.cpp
@@ -38,4 +38,4 @@ target_link_libraries(dem_io PUBLIC dem yaml-cpp nlohmann_json::nlohmann_json
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 
 # The intact-bond kernel vectorises only if sqrt may not set errno (nothing here reads errno).
-set_source_files_properties(src/intact_bond_kernel.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+set_source_files_properties(src/contact_kernel.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -2,7 +2,7 @@ include(GoogleTest)
 
 add_executable(unit_tests test_contact_law.cpp test_energy.cpp test_fcc_lattice.cpp test_input.cpp
                           test_packing.cpp test_measurement.cpp test_micromechanics.cpp test_strain_measures.cpp
-                          test_continuum_cases.cpp test_intact_bond_kernel.cpp test_contact_list.cpp test_calibration.cpp
+                          test_continuum_cases.cpp test_contact_kernel.cpp test_contact_list.cpp test_calibration.cpp
                           test_measured_loop.cpp test_work_split.cpp test_post_peak_stop.cpp)
 target_link_libraries(unit_tests PRIVATE dem_io verification calibration GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

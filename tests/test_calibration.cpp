@@ -7,6 +7,7 @@
 #include "calibration/parameter_set.hpp"
 #include "calibration/report.hpp"
 #include "calibration/strength_calibration.hpp"
+#include "dem/engine_revision.hpp"
 #include "dem/input.hpp"
 
 #include <gtest/gtest.h>
@@ -105,8 +106,21 @@ TEST(Calibration, HistoryResumesAndRefusesOtherSettings) {
   std::ifstream in(d / "history.jsonl");
   std::string first;
   std::getline(in, first);
-  EXPECT_EQ(nlohmann::json::parse(first).at("settings"), more);
+  // The file also carries the engine's revision (dem/engine_revision.hpp): the runs of another
+  // engine are other realizations, so a history of one is never continued by another.
+  nlohmann::json stamped = more;
+  stamped["engine_revision"] = dem::engine_revision;
+  EXPECT_EQ(nlohmann::json::parse(first).at("settings"), stamped);
   EXPECT_THROW(History(d / "history.jsonl", {{"target", "x"}, {"budget", 30}, {"batch", 4}}, true), dem::InputError);
+  {
+    const fs::path older = scratch("history_older_engine") / "history.jsonl";
+    nlohmann::json revision_1 = more;
+    revision_1["engine_revision"] = 1;
+    std::ofstream(older) << nlohmann::json{{"settings", revision_1}}.dump() << "\n";
+    EXPECT_THROW(History(older, more, true), dem::InputError);
+    std::ofstream(older) << nlohmann::json{{"settings", more}}.dump() << "\n";  // before revisions were kept
+    EXPECT_THROW(History(older, more, true), dem::InputError);
+  }
   // A named record (the start's tensile test) comes back on a resume, beside the evaluations.
   EXPECT_EQ(extended.record("tensile_at_base_Pa"), nullptr);
   extended.add_record("tensile_at_base_Pa", 12.345e6);

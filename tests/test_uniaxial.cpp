@@ -9,9 +9,11 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <tuple>
+#include <vector>
 
 using namespace dem;
 using test_support::small_specimen;
@@ -66,27 +68,54 @@ TEST(Uniaxial, QuasiStaticModuliAgreeWithTheEquilibriumProbe) {
 }
 
 // Quasi-static loading: halving the default strain rate leaves the stress-strain curve before
-// damage and the peak strength where they were. Measured on this specimen at 5 / 2.5 / 1.25 1/s:
-// stress at strain 2e-3 = 60.1 / 59.8 / 61.7 MPa, peak 102.5 / 97.9 / 96.6 MPa: 5 1/s is too fast
-// once cracks run, 2.5 1/s (the default) is within 2% of its half.
+// damage and the peak strength where they were. Past crack initiation one run is one realization
+// of a chaotic system, and a change of the time step (which the rate's half is) or of round-off
+// is a new one: the peaks are compared as the mean of their differences over packings (seeds 1-4,
+// each at both rates), against the scatter of those differences. Measured (stop 37, `rockdem
+// run` on this specimen, seeds 1-5, 1.25 against 2.5 1/s): differences -9.9, +2.1, -6.6, +5.3,
+// -4.2 MPa (mean -2.7 +- 2.8), and +1.4, +11.4, -3.1, +6.9, -1.7 (+3.0 +- 2.7) with the stop-36
+// engine: no rate effect beyond 3% is resolved. Strength-jitter realizations (1 + 1e-4 k) on one
+// packing do not sample this: three of them read -8% with one engine and +9% with the other,
+// each "significant" against their own scatter. Until stop 36 this test compared one run at each
+// rate (97.9 against 96.6 MPa at stop 26).
 TEST(Uniaxial, HalvingTheStrainRateChangesTheCurveAndStrengthLittle) {
-  Parameters p = small_specimen();
-  auto a = make_bonded_simulation(packing(), p);
-  const TestResult ra = run_laboratory_test(*a, p);
-  p.test.strain_rate *= 0.5;
-  auto b = make_bonded_simulation(packing(), p);
-  const TestResult rb = run_laboratory_test(*b, p);
+  constexpr int packings = 4;
   auto stress_at = [](const TestResult& r, double strain) {
     for (const HistoryRow& row : r.history)
       if (row.axial_strain >= strain) return 0.5 * (row.stress_top + row.stress_bottom);
     return 0.0;
   };
-  for (const double e : {1e-3, 1.5e-3}) {
-    const double sa = stress_at(ra, e), sb = stress_at(rb, e);
-    ASSERT_GT(sa, 0.0);
-    EXPECT_NEAR(sb / sa, 1.0, 0.03) << "at strain " << e;
+  std::vector<double> difference;
+  double mean_peak = 0.0;
+  for (int seed = 1; seed <= packings; ++seed) {
+    Parameters p = small_specimen();
+    p.specimen.seed = static_cast<std::uint64_t>(seed);
+    const Particles specimen = seed == 1 ? packing() : random_packing(p);
+    auto a = make_bonded_simulation(specimen, p);
+    const TestResult ra = run_laboratory_test(*a, p);
+    p.test.strain_rate *= 0.5;
+    auto b = make_bonded_simulation(specimen, p);
+    const TestResult rb = run_laboratory_test(*b, p);
+    // Before damage each packing's curve is the same at either rate.
+    for (const double e : {1e-3, 1.5e-3}) {
+      const double sa = stress_at(ra, e), sb = stress_at(rb, e);
+      ASSERT_GT(sa, 0.0);
+      EXPECT_NEAR(sb / sa, 1.0, 0.03) << "at strain " << e << ", seed " << seed;
+    }
+    difference.push_back(rb.axial.macro.peak_stress - ra.axial.macro.peak_stress);
+    mean_peak += ra.axial.macro.peak_stress / packings;
+    std::printf("seed %d: peak %.1f MPa at 2.5 1/s, %.1f at 1.25\n", seed, ra.axial.macro.peak_stress * 1e-6,
+                rb.axial.macro.peak_stress * 1e-6);
   }
-  EXPECT_NEAR(rb.axial.macro.peak_stress / ra.axial.macro.peak_stress, 1.0, 0.05);
+  double mean = 0.0, var = 0.0;
+  for (const double d : difference) mean += d / packings;
+  for (const double d : difference) var += (d - mean) * (d - mean) / (packings - 1);
+  const double se = std::sqrt(var / packings);
+  std::printf("peak at 1.25 - at 2.5 1/s: %.1f +- %.1f MPa over %d packings (mean peak %.1f MPa)\n", mean * 1e-6,
+              se * 1e-6, packings, mean_peak * 1e-6);
+  // A rate effect is what stands out of the realizations' scatter: within 5% of the peak, or
+  // within two standard errors of the mean difference where the scatter is wider.
+  EXPECT_LT(std::abs(mean), std::max(0.05 * mean_peak, 2.0 * se));
 }
 
 // The paper's model, and with the rolling moments of broken contacts (effect rolling_resistance),

@@ -1,5 +1,6 @@
 #include "calibration/history.hpp"
 
+#include "dem/engine_revision.hpp"
 #include "dem/input.hpp"
 
 #include <fstream>
@@ -74,9 +75,12 @@ Evaluation evaluation_from_json(const json& j) {
   return e;
 }
 
-History::History(const std::filesystem::path& file, const json& settings, bool resume, bool writer)
+History::History(const std::filesystem::path& file, const json& given_settings, bool resume, bool writer)
     : file_(file), writer_(writer) {
   if (!writer && !resume) return;  // the writer checked and started the file
+  // The engine's revision is part of the settings: runs of another revision are other realizations.
+  json settings = given_settings;
+  settings["engine_revision"] = dem::engine_revision;
   const bool exists = std::filesystem::exists(file);
   if (exists && !resume)
     throw dem::InputError("'" + file.string() + "' exists; continue it with --resume or give another --out");
@@ -102,7 +106,7 @@ History::History(const std::filesystem::path& file, const json& settings, bool r
         };
         if (!j.contains("settings") || but_budget(j["settings"]) != but_budget(settings))
           throw dem::InputError("'" + file.string() +
-                                "' was written with other settings (target, stage, bounds, packing, ...); "
+                                "' was written with other settings (target, stage, bounds, packing, engine revision, ...); "
                                 "--resume needs the same command (only calibrate's --budget may change)");
         continue;
       }

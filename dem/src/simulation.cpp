@@ -1,6 +1,6 @@
 #include "dem/simulation.hpp"
 
-#include "dem/intact_bond_kernel.hpp"
+#include "dem/contact_kernel.hpp"
 
 #include <omp.h>
 
@@ -155,11 +155,16 @@ void Simulation::compute_contact_forces() {
   bool failed = false, overlapped = false;
 
   // Contacts go in blocks whose bounds do not depend on the thread count, so each contact takes
-  // the same path however many threads run. In a block, the fast path first (intact bonds), then
-  // the full law (contact_law.hpp) for every contact the fast path left, while the block is still
-  // in cache: one parallel pass over the contacts, one fork and join.
-  const bool kernel = intact_bond_kernel_ && !dashpots && !bond_moments_;  // the kernel has no bond moments
+  // the same path however many threads run. In a block, the fast path first (contact_kernel.hpp),
+  // then the full law (contact_law.hpp) for every contact the fast path left, while the block is
+  // still in cache: one parallel pass over the contacts, one fork and join.
+  const bool kernel = contact_kernel_ && !dashpots && !bond_moments_;  // the kernel has no bond moments
   const bool moments = bond_moments_, rolling = rolling_;
+  ContactKernelSettings fast;
+  fast.dt = dt;
+  fast.overlap_limit = parameters_.integration.overlap_limit;
+  fast.release_factor = cp.new_contact_distance == NewContactDistance::interaction_range ? cp.interaction_range : 1.0;
+  fast.broken_contacts = !rolling;  // a broken contact's rolling moment is the full law's
   const double mu_r = c.rolling_friction;
   if (kernel && needs_full_law_.size() != c.size()) needs_full_law_.resize(c.size());  // when the list changes
   std::uint8_t* flags = needs_full_law_.data();
@@ -175,7 +180,7 @@ void Simulation::compute_contact_forces() {
     const auto [blk0, blk1] = contact_split_.range(thread, threads, n_blocks);
     for (std::int64_t blk = blk0; blk < blk1; ++blk) {
       const std::int64_t k0 = blk * block, k1 = std::min(nc, k0 + block);
-      if (kernel) overlapped = intact_bond_forces(s, c, k0, k1, dt, overlap_limit, flags) || overlapped;
+      if (kernel) overlapped = contact_kernel_forces(s, c, k0, k1, fast, flags) || overlapped;
       for (std::int64_t k = k0; k < k1; ++k) {
         if (kernel && !flags[k]) continue;
         const int ia = c.a[k], ib = c.b[k];

@@ -116,9 +116,9 @@ public:
   // Replaces this simulation's state with a saved one; parameters stay those of the constructor.
   void load_state(StateReader& r);
 
-  // The vectorised fast path for intact bonds (intact_bond_kernel.hpp), on by default; off runs
+  // The vectorised fast path of the contact law (contact_kernel.hpp), on by default; off runs
   // the full law on every contact (the reference the kernel is tested against, and a benchmark).
-  void set_intact_bond_kernel(bool on) { intact_bond_kernel_ = on; }
+  void set_contact_kernel(bool on) { contact_kernel_ = on; }
 
   const StepTimers& timers() const { return timers_; }
   void reset_timers() { timers_ = StepTimers{}; }
@@ -167,7 +167,7 @@ private:
   bool non_finite_ = false;
   double max_step_displacement2_ = 0.0;
   double r_min_ = 0.0;
-  bool intact_bond_kernel_ = true;
+  bool contact_kernel_ = true;
   bool bond_moments_ = false;  // some bond has a bending or twisting spring (effect bond_moments)
   bool rolling_ = false;       // unbonded contacts resist rolling (effect rolling_resistance)
   std::vector<std::uint8_t> needs_full_law_;  // per contact, from the kernel

@@ -1,4 +1,4 @@
-#include "dem/intact_bond_kernel.hpp"
+#include "dem/contact_kernel.hpp"
 
 #include <bit>
 #include <cmath>
@@ -13,8 +13,10 @@ inline __attribute__((always_inline)) double select_bits(std::uint64_t mask, dou
 
 }  // namespace
 
-bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std::int64_t k1, double dt,
-                        double overlap_limit, std::uint8_t* needs_full_law) {
+bool contact_kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, std::int64_t k1,
+                           const ContactKernelSettings& settings, std::uint8_t* needs_full_law) {
+  const double dt = settings.dt, overlap_limit = settings.overlap_limit;
+  const bool broken_here = settings.broken_contacts;
   // Vec3 is three packed doubles, so the arrays of vectors are arrays of doubles with stride 3.
   const double* __restrict X = s.position.front().data();
   const double* __restrict V = s.velocity.front().data();
@@ -25,7 +27,7 @@ bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std
   const double* __restrict T = c.tensile_force_limit.data();
   const double* __restrict Coh = c.cohesion_force.data();
   // K_n, K_s and tan(phi) of an intact bond, as ContactList derives them.
-  const double E_c = c.E_c, ks_kn = c.ks_kn, tan_phi = c.tan_phi_intact;
+  const double E_c = c.E_c, ks_kn = c.ks_kn, tan_phi = c.tan_phi_intact, tan_phi_r = c.tan_phi_residual;
   const double* __restrict Pf = c.point_fraction.data();
   const BondState* __restrict State = c.state.data();
   double* __restrict Us = c.shear_displacement.front().data();
@@ -34,10 +36,20 @@ bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std
   double* __restrict M = c.moment_direction.front().data();
   double* __restrict Dist = c.distance.data();
   FailureMode* __restrict Fail = c.failure.data();
-  // One contact's elastic step (ia, ib: 3 a, 3 b). Writes to `full_law` whether the full law must
-  // take the contact over; returns whether it finished with an overlap past the limit.
-  const auto contact = [&](std::int64_t k, std::int64_t ia, std::int64_t ib, bool is_bonded,
+  const double* __restrict R = s.radius.data();
+  // The D_eq a contact would be born with (new_contact_equilibrium_distance: interaction_distance's
+  // lambda (R_A + R_B), or R_A + R_B with factor 1), computed before the vectorised body.
+  const double release_factor = settings.release_factor;
+  const auto release_reach = [&](std::int64_t k) { return release_factor * (R[A[k]] + R[B[k]]); };
+  // One contact's step (ia, ib: 3 a, 3 b; state: its BondState; reach: the D_eq it would be born
+  // with, part of its release distance). Writes to `full_law` whether the full law must take the
+  // contact over; returns whether it finished with an overlap past the limit.
+  const auto contact = [&](std::int64_t k, std::int64_t ia, std::int64_t ib, std::int64_t state, double reach,
                            std::int64_t& full_law) __attribute__((always_inline)) -> std::int64_t {
+    const bool is_bonded = state == static_cast<std::int64_t>(BondState::bonded);
+    const bool is_separated = state == static_cast<std::int64_t>(BondState::separated);
+    const bool is_broken = !is_bonded & !is_separated;  // cohesionless or residual
+    const bool is_cohesionless = state == static_cast<std::int64_t>(BondState::cohesionless);
     // pair_geometry
     const double abx = X[ib] - X[ia], aby = X[ib + 1] - X[ia + 1], abz = X[ib + 2] - X[ia + 2];
     const double d = std::sqrt(abx * abx + aby * aby + abz * abz);
@@ -89,31 +101,65 @@ bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std
     const double fsx = -ks * ux, fsy = -ks * uy, fsz = -ks * uz;
     // Eq. 4 and Eq. 5 as tests: a failure is the full law's to handle. Bitwise operators and
     // selects instead of branches keep the loop straight-line, which is what lets it vectorise.
+    const double fs2 = fsx * fsx + fsy * fsy + fsz * fsz;
     const double strength = Coh[k] + fn * tan_phi;
-    const bool full = !is_bonded | (fn < -T[k]) | (strength < 0.0) |
-                      (fsx * fsx + fsy * fsy + fsz * fsz > strength * strength) | !(dn2 < 1e-8) | !(s2 < 1e-8) |
-                      !(std::abs(twist) < 1e-4);
+    const bool turned = !(dn2 < 1e-8) | !(s2 < 1e-8) | !(std::abs(twist) < 1e-4);
+    const bool bond_full = (fn < -T[k]) | (strength < 0.0) | (fs2 > strength * strength) | turned;
+    // A broken contact (Sec. 2.3): compression only, Coulomb friction without cohesion, sliding at
+    // its limit. Opened (F_n <= 0) it carries nothing, and past its release distance max(D_eq,
+    // reach) it becomes a separated pair; a tension-broken contact's first slip drops phi to phi_r.
+    // Both changes of state are the full law's.
+    const double limit = fn * select_bits(-static_cast<std::uint64_t>(is_cohesionless), tan_phi, tan_phi_r);
+    const bool opened = !(fn > 0.0);
+    const bool slides = !opened & (fs2 > limit * limit);
+    const bool broken_full =
+        !broken_here | turned | (opened & (d > Deq[k]) & (d > reach)) | (slides & is_cohesionless);
+    const double scale = limit / std::sqrt(fs2);
+    const std::uint64_t slide_mask = -static_cast<std::uint64_t>(slides);
+    const std::uint64_t open_mask = -static_cast<std::uint64_t>(opened);
+    const double bux = select_bits(open_mask, 0.0, select_bits(slide_mask, ux * scale, ux));
+    const double buy = select_bits(open_mask, 0.0, select_bits(slide_mask, uy * scale, uy));
+    const double buz = select_bits(open_mask, 0.0, select_bits(slide_mask, uz * scale, uz));
+    const double bfx = select_bits(open_mask, 0.0, select_bits(slide_mask, fsx * scale, fsx));
+    const double bfy = select_bits(open_mask, 0.0, select_bits(slide_mask, fsy * scale, fsy));
+    const double bfz = select_bits(open_mask, 0.0, select_bits(slide_mask, fsz * scale, fsz));
+    const double bfn = select_bits(open_mask, 0.0, fn);
+    // A separated pair: out of touch (d >= D_eq) no force and no change; touching, it is born as a
+    // residual contact (Sec. 2.1), the full law's.
+    const bool separated_full = !(d * d >= Deq[k] * Deq[k]);
+    const bool full = (is_bonded & bond_full) | (is_broken & broken_full) | (is_separated & separated_full);
     full_law = full;
-    // The history (u_s, n) of a flagged contact stays as it was; its outputs are overwritten by
-    // the full law.
+    // The history (u_s, n) of a flagged contact stays as it was, and so does a separated pair's;
+    // a flagged contact's outputs are overwritten by the full law.
     // The select is written on the bits: as `full ? old : new` the compiler makes it a masked
     // store, which it cannot do at stride 3, and the loop would not vectorise.
-    const std::uint64_t keep = -static_cast<std::uint64_t>(full);
-    Us[3 * k] = select_bits(keep, ux0, ux);
-    Us[3 * k + 1] = select_bits(keep, uy0, uy);
-    Us[3 * k + 2] = select_bits(keep, uz0, uz);
+    const std::uint64_t keep = -static_cast<std::uint64_t>(full | is_separated);
+    const std::uint64_t broken_mask = -static_cast<std::uint64_t>(is_broken);
+    const std::uint64_t separated_mask = -static_cast<std::uint64_t>(is_separated);
+    Us[3 * k] = select_bits(keep, ux0, select_bits(broken_mask, bux, ux));
+    Us[3 * k + 1] = select_bits(keep, uy0, select_bits(broken_mask, buy, uy));
+    Us[3 * k + 2] = select_bits(keep, uz0, select_bits(broken_mask, buz, uz));
     Nrm[3 * k] = select_bits(keep, ox, nx);
     Nrm[3 * k + 1] = select_bits(keep, oy, ny);
     Nrm[3 * k + 2] = select_bits(keep, oz, nz);
-    F[3 * k] = fn * nx + fsx;
-    F[3 * k + 1] = fn * ny + fsy;
-    F[3 * k + 2] = fn * nz + fsz;
+    // A bond's outputs as they always were (the selects keep their bits whatever the compiler
+    // fuses), a broken contact's from its own force, a separated pair's zero.
+    const double Fx = select_bits(broken_mask, bfn * nx + bfx, fn * nx + fsx);
+    const double Fy = select_bits(broken_mask, bfn * ny + bfy, fn * ny + fsy);
+    const double Fz = select_bits(broken_mask, bfn * nz + bfz, fn * nz + fsz);
+    F[3 * k] = select_bits(separated_mask, 0.0, Fx);
+    F[3 * k + 1] = select_bits(separated_mask, 0.0, Fy);
+    F[3 * k + 2] = select_bits(separated_mask, 0.0, Fz);
     // n x (shear force on A) = n x (-fs)
-    M[3 * k] = -(ny * fsz - nz * fsy);
-    M[3 * k + 1] = -(nz * fsx - nx * fsz);
-    M[3 * k + 2] = -(nx * fsy - ny * fsx);
-    Dist[k] = d;
-    return static_cast<std::int64_t>(!full & (fn > overlap_limit * kn * Deq[k]));
+    const double Mx = select_bits(broken_mask, -(ny * bfz - nz * bfy), -(ny * fsz - nz * fsy));
+    const double My = select_bits(broken_mask, -(nz * bfx - nx * bfz), -(nz * fsx - nx * fsz));
+    const double Mz = select_bits(broken_mask, -(nx * bfy - ny * bfx), -(nx * fsy - ny * fsx));
+    M[3 * k] = select_bits(separated_mask, 0.0, Mx);
+    M[3 * k + 1] = select_bits(separated_mask, 0.0, My);
+    M[3 * k + 2] = select_bits(separated_mask, 0.0, Mz);
+    Dist[k] = select_bits(separated_mask, Dist[k], d);
+    const double fn_out = select_bits(broken_mask, bfn, select_bits(separated_mask, 0.0, fn));
+    return static_cast<std::int64_t>(!full & (fn_out > overlap_limit * kn * Deq[k]));
   };
 
   // Blocks of eight contacts whose vectorised body holds only 8-byte values: a one-byte or
@@ -124,15 +170,17 @@ bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std
   constexpr std::int64_t lanes = 8;
   std::int64_t k = k0;
   for (; k + lanes <= k1; k += lanes) {
-    std::int64_t ia[lanes], ib[lanes], is_bonded[lanes], full_law[lanes];
+    std::int64_t ia[lanes], ib[lanes], state[lanes], full_law[lanes];
+    double reach[lanes];
     for (std::int64_t j = 0; j < lanes; ++j) {
       ia[j] = 3 * static_cast<std::int64_t>(A[k + j]);
       ib[j] = 3 * static_cast<std::int64_t>(B[k + j]);
-      is_bonded[j] = State[k + j] == BondState::bonded;
+      state[j] = static_cast<std::int64_t>(State[k + j]);
+      reach[j] = release_reach(k + j);
     }
 #pragma omp simd reduction(| : overlapped)
     for (std::int64_t j = 0; j < lanes; ++j)
-      overlapped |= contact(k + j, ia[j], ib[j], is_bonded[j] != 0, full_law[j]);
+      overlapped |= contact(k + j, ia[j], ib[j], state[j], reach[j], full_law[j]);
     for (std::int64_t j = 0; j < lanes; ++j) {
       needs_full_law[k + j] = static_cast<std::uint8_t>(full_law[j]);
       Fail[k + j] = FailureMode::none;
@@ -141,7 +189,7 @@ bool intact_bond_forces(const Particles& s, ContactList& c, std::int64_t k0, std
   for (; k < k1; ++k) {
     std::int64_t full_law;
     overlapped |= contact(k, 3 * static_cast<std::int64_t>(A[k]), 3 * static_cast<std::int64_t>(B[k]),
-                          State[k] == BondState::bonded, full_law);
+                          static_cast<std::int64_t>(State[k]), release_reach(k), full_law);
     needs_full_law[k] = static_cast<std::uint8_t>(full_law);
     Fail[k] = FailureMode::none;
   }
