@@ -13,10 +13,14 @@ inline __attribute__((always_inline)) double select_bits(std::uint64_t mask, dou
 
 }  // namespace
 
-bool contact_kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, std::int64_t k1,
-                           const ContactKernelSettings& settings, std::uint8_t* needs_full_law) {
+// The kernel over contacts [k0, k1). WithBroken = false: intact bonds only (every other contact is
+// flagged), the kernel as it was before stop 37, bit for bit, which costs less where a block holds
+// no broken contact (before crack initiation: the elastic stage runs ~10% faster without the
+// broken contacts' selects); true: broken contacts and separated pairs too.
+template <bool WithBroken>
+bool kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, std::int64_t k1,
+                   const ContactKernelSettings& settings, std::uint8_t* needs_full_law) {
   const double dt = settings.dt, overlap_limit = settings.overlap_limit;
-  const bool broken_here = settings.broken_contacts;
   // Vec3 is three packed doubles, so the arrays of vectors are arrays of doubles with stride 3.
   const double* __restrict X = s.position.front().data();
   const double* __restrict V = s.velocity.front().data();
@@ -45,7 +49,7 @@ bool contact_kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, 
   // with, part of its release distance). Writes to `full_law` whether the full law must take the
   // contact over; returns whether it finished with an overlap past the limit.
   const auto contact = [&](std::int64_t k, std::int64_t ia, std::int64_t ib, std::int64_t state, double reach,
-                           std::int64_t& full_law) __attribute__((always_inline)) -> std::int64_t {
+                           std::int64_t& full_law, std::int64_t& slides_out) __attribute__((always_inline)) -> std::int64_t {
     const bool is_bonded = state == static_cast<std::int64_t>(BondState::bonded);
     const bool is_separated = state == static_cast<std::int64_t>(BondState::separated);
     const bool is_broken = !is_bonded & !is_separated;  // cohesionless or residual
@@ -101,65 +105,118 @@ bool contact_kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, 
     const double fsx = -ks * ux, fsy = -ks * uy, fsz = -ks * uz;
     // Eq. 4 and Eq. 5 as tests: a failure is the full law's to handle. Bitwise operators and
     // selects instead of branches keep the loop straight-line, which is what lets it vectorise.
-    const double fs2 = fsx * fsx + fsy * fsy + fsz * fsz;
     const double strength = Coh[k] + fn * tan_phi;
-    const bool turned = !(dn2 < 1e-8) | !(s2 < 1e-8) | !(std::abs(twist) < 1e-4);
-    const bool bond_full = (fn < -T[k]) | (strength < 0.0) | (fs2 > strength * strength) | turned;
-    // A broken contact (Sec. 2.3): compression only, Coulomb friction without cohesion, sliding at
-    // its limit. Opened (F_n <= 0) it carries nothing, and past its release distance max(D_eq,
-    // reach) it becomes a separated pair; a tension-broken contact's first slip drops phi to phi_r.
-    // Both changes of state are the full law's.
-    const double limit = fn * select_bits(-static_cast<std::uint64_t>(is_cohesionless), tan_phi, tan_phi_r);
-    const bool opened = !(fn > 0.0);
-    const bool slides = !opened & (fs2 > limit * limit);
-    const bool broken_full =
-        !broken_here | turned | (opened & (d > Deq[k]) & (d > reach)) | (slides & is_cohesionless);
-    const double scale = limit / std::sqrt(fs2);
-    const std::uint64_t slide_mask = -static_cast<std::uint64_t>(slides);
-    const std::uint64_t open_mask = -static_cast<std::uint64_t>(opened);
-    const double bux = select_bits(open_mask, 0.0, select_bits(slide_mask, ux * scale, ux));
-    const double buy = select_bits(open_mask, 0.0, select_bits(slide_mask, uy * scale, uy));
-    const double buz = select_bits(open_mask, 0.0, select_bits(slide_mask, uz * scale, uz));
-    const double bfx = select_bits(open_mask, 0.0, select_bits(slide_mask, fsx * scale, fsx));
-    const double bfy = select_bits(open_mask, 0.0, select_bits(slide_mask, fsy * scale, fsy));
-    const double bfz = select_bits(open_mask, 0.0, select_bits(slide_mask, fsz * scale, fsz));
-    const double bfn = select_bits(open_mask, 0.0, fn);
-    // A separated pair: out of touch (d >= D_eq) no force and no change; touching, it is born as a
-    // residual contact (Sec. 2.1), the full law's.
-    const bool separated_full = !(d * d >= Deq[k] * Deq[k]);
-    const bool full = (is_bonded & bond_full) | (is_broken & broken_full) | (is_separated & separated_full);
-    full_law = full;
-    // The history (u_s, n) of a flagged contact stays as it was, and so does a separated pair's;
-    // a flagged contact's outputs are overwritten by the full law.
-    // The select is written on the bits: as `full ? old : new` the compiler makes it a masked
-    // store, which it cannot do at stride 3, and the loop would not vectorise.
-    const std::uint64_t keep = -static_cast<std::uint64_t>(full | is_separated);
-    const std::uint64_t broken_mask = -static_cast<std::uint64_t>(is_broken);
-    const std::uint64_t separated_mask = -static_cast<std::uint64_t>(is_separated);
-    Us[3 * k] = select_bits(keep, ux0, select_bits(broken_mask, bux, ux));
-    Us[3 * k + 1] = select_bits(keep, uy0, select_bits(broken_mask, buy, uy));
-    Us[3 * k + 2] = select_bits(keep, uz0, select_bits(broken_mask, buz, uz));
-    Nrm[3 * k] = select_bits(keep, ox, nx);
-    Nrm[3 * k + 1] = select_bits(keep, oy, ny);
-    Nrm[3 * k + 2] = select_bits(keep, oz, nz);
-    // A bond's outputs as they always were (the selects keep their bits whatever the compiler
-    // fuses), a broken contact's from its own force, a separated pair's zero.
-    const double Fx = select_bits(broken_mask, bfn * nx + bfx, fn * nx + fsx);
-    const double Fy = select_bits(broken_mask, bfn * ny + bfy, fn * ny + fsy);
-    const double Fz = select_bits(broken_mask, bfn * nz + bfz, fn * nz + fsz);
-    F[3 * k] = select_bits(separated_mask, 0.0, Fx);
-    F[3 * k + 1] = select_bits(separated_mask, 0.0, Fy);
-    F[3 * k + 2] = select_bits(separated_mask, 0.0, Fz);
-    // n x (shear force on A) = n x (-fs)
-    const double Mx = select_bits(broken_mask, -(ny * bfz - nz * bfy), -(ny * fsz - nz * fsy));
-    const double My = select_bits(broken_mask, -(nz * bfx - nx * bfz), -(nz * fsx - nx * fsz));
-    const double Mz = select_bits(broken_mask, -(nx * bfy - ny * bfx), -(nx * fsy - ny * fsx));
-    M[3 * k] = select_bits(separated_mask, 0.0, Mx);
-    M[3 * k + 1] = select_bits(separated_mask, 0.0, My);
-    M[3 * k + 2] = select_bits(separated_mask, 0.0, Mz);
-    Dist[k] = select_bits(separated_mask, Dist[k], d);
-    const double fn_out = select_bits(broken_mask, bfn, select_bits(separated_mask, 0.0, fn));
-    return static_cast<std::int64_t>(!full & (fn_out > overlap_limit * kn * Deq[k]));
+    if constexpr (!WithBroken) {
+      const bool full = !is_bonded | (fn < -T[k]) | (strength < 0.0) |
+                        (fsx * fsx + fsy * fsy + fsz * fsz > strength * strength) | !(dn2 < 1e-8) | !(s2 < 1e-8) |
+                        !(std::abs(twist) < 1e-4);
+      full_law = full;
+      slides_out = 0;
+      // The history (u_s, n) of a flagged contact stays as it was; its outputs are overwritten by
+      // the full law. The select is written on the bits: as `full ? old : new` the compiler makes
+      // it a masked store, which it cannot do at stride 3, and the loop would not vectorise.
+      const std::uint64_t keep = -static_cast<std::uint64_t>(full);
+      Us[3 * k] = select_bits(keep, ux0, ux);
+      Us[3 * k + 1] = select_bits(keep, uy0, uy);
+      Us[3 * k + 2] = select_bits(keep, uz0, uz);
+      Nrm[3 * k] = select_bits(keep, ox, nx);
+      Nrm[3 * k + 1] = select_bits(keep, oy, ny);
+      Nrm[3 * k + 2] = select_bits(keep, oz, nz);
+      F[3 * k] = fn * nx + fsx;
+      F[3 * k + 1] = fn * ny + fsy;
+      F[3 * k + 2] = fn * nz + fsz;
+      // n x (shear force on A) = n x (-fs)
+      M[3 * k] = -(ny * fsz - nz * fsy);
+      M[3 * k + 1] = -(nz * fsx - nx * fsz);
+      M[3 * k + 2] = -(nx * fsy - ny * fsx);
+      Dist[k] = d;
+      return static_cast<std::int64_t>(!full & (fn > overlap_limit * kn * Deq[k]));
+    } else {
+      const double fs2 = fsx * fsx + fsy * fsy + fsz * fsz;
+      const bool turned = !(dn2 < 1e-8) | !(s2 < 1e-8) | !(std::abs(twist) < 1e-4);
+      const bool bond_full = (fn < -T[k]) | (strength < 0.0) | (fs2 > strength * strength) | turned;
+      // A broken contact (Sec. 2.3): compression only, Coulomb friction without cohesion, sliding at
+      // its limit. Opened (F_n <= 0) it carries nothing, and past its release distance max(D_eq,
+      // reach) it becomes a separated pair; a tension-broken contact's first slip drops phi to phi_r.
+      // Both changes of state are the full law's.
+      const double limit = fn * select_bits(-static_cast<std::uint64_t>(is_cohesionless), tan_phi, tan_phi_r);
+      const bool opened = !(fn > 0.0);
+      const bool slides = !opened & (fs2 > limit * limit);
+      const bool broken_full =
+          turned | (opened & (d > Deq[k]) & (d > reach)) | (slides & is_cohesionless);
+      // (A sliding contact's scale to its limit, a square root and a division, is applied after the
+      // vectorised body to the few that slide: slide_at_limit below.)
+      const std::uint64_t open_mask = -static_cast<std::uint64_t>(opened);
+      const double bux = select_bits(open_mask, 0.0, ux);
+      const double buy = select_bits(open_mask, 0.0, uy);
+      const double buz = select_bits(open_mask, 0.0, uz);
+      const double bfx = select_bits(open_mask, 0.0, fsx);
+      const double bfy = select_bits(open_mask, 0.0, fsy);
+      const double bfz = select_bits(open_mask, 0.0, fsz);
+      const double bfn = select_bits(open_mask, 0.0, fn);
+      // A separated pair: out of touch (d >= D_eq) no force and no change; touching, it is born as a
+      // residual contact (Sec. 2.1), the full law's.
+      const bool separated_full = !(d * d >= Deq[k] * Deq[k]);
+      const bool full = (is_bonded & bond_full) | (is_broken & broken_full) | (is_separated & separated_full);
+      full_law = full;
+      slides_out = !full & is_broken & slides;
+      // The history (u_s, n) of a flagged contact stays as it was, and so does a separated pair's;
+      // a flagged contact's outputs are overwritten by the full law.
+      // The select is written on the bits: as `full ? old : new` the compiler makes it a masked
+      // store, which it cannot do at stride 3, and the loop would not vectorise.
+      const std::uint64_t keep = -static_cast<std::uint64_t>(full | is_separated);
+      const std::uint64_t broken_mask = -static_cast<std::uint64_t>(is_broken);
+      const std::uint64_t separated_mask = -static_cast<std::uint64_t>(is_separated);
+      Us[3 * k] = select_bits(keep, ux0, select_bits(broken_mask, bux, ux));
+      Us[3 * k + 1] = select_bits(keep, uy0, select_bits(broken_mask, buy, uy));
+      Us[3 * k + 2] = select_bits(keep, uz0, select_bits(broken_mask, buz, uz));
+      Nrm[3 * k] = select_bits(keep, ox, nx);
+      Nrm[3 * k + 1] = select_bits(keep, oy, ny);
+      Nrm[3 * k + 2] = select_bits(keep, oz, nz);
+      // A bond's outputs as they always were (the selects keep their bits whatever the compiler
+      // fuses), a broken contact's from its own force, a separated pair's zero.
+      const double Fx = select_bits(broken_mask, bfn * nx + bfx, fn * nx + fsx);
+      const double Fy = select_bits(broken_mask, bfn * ny + bfy, fn * ny + fsy);
+      const double Fz = select_bits(broken_mask, bfn * nz + bfz, fn * nz + fsz);
+      F[3 * k] = select_bits(separated_mask, 0.0, Fx);
+      F[3 * k + 1] = select_bits(separated_mask, 0.0, Fy);
+      F[3 * k + 2] = select_bits(separated_mask, 0.0, Fz);
+      // n x (shear force on A) = n x (-fs)
+      const double Mx = select_bits(broken_mask, -(ny * bfz - nz * bfy), -(ny * fsz - nz * fsy));
+      const double My = select_bits(broken_mask, -(nz * bfx - nx * bfz), -(nz * fsx - nx * fsz));
+      const double Mz = select_bits(broken_mask, -(nx * bfy - ny * bfx), -(nx * fsy - ny * fsx));
+      M[3 * k] = select_bits(separated_mask, 0.0, Mx);
+      M[3 * k + 1] = select_bits(separated_mask, 0.0, My);
+      M[3 * k + 2] = select_bits(separated_mask, 0.0, Mz);
+      Dist[k] = select_bits(separated_mask, Dist[k], d);
+      const double fn_out = select_bits(broken_mask, bfn, select_bits(separated_mask, 0.0, fn));
+      return static_cast<std::int64_t>(!full & (fn_out > overlap_limit * kn * Deq[k]));
+    }
+  };
+
+  // A broken contact the body finished as if it stuck, whose shear force is past its Coulomb limit
+  // F_n tan(phi): u_s and the shear force scaled back to the limit (it slides, Sec. 2.3), and the
+  // outputs that follow, with apply_contact_law's arithmetic.
+  const auto slide_at_limit = [&](std::int64_t k) {
+    const double kn = normal_stiffness(E_c, Deq[k]), ks = ks_kn * kn;
+    const double fn = kn * (Deq[k] - Dist[k]);
+    const double limit = fn * (State[k] == BondState::cohesionless ? tan_phi : tan_phi_r);
+    double ux = Us[3 * k], uy = Us[3 * k + 1], uz = Us[3 * k + 2];
+    double fsx = -ks * ux, fsy = -ks * uy, fsz = -ks * uz;
+    const double scale = limit / std::sqrt(fsx * fsx + fsy * fsy + fsz * fsz);
+    Us[3 * k] = ux * scale;
+    Us[3 * k + 1] = uy * scale;
+    Us[3 * k + 2] = uz * scale;
+    fsx *= scale;
+    fsy *= scale;
+    fsz *= scale;
+    const double nx = Nrm[3 * k], ny = Nrm[3 * k + 1], nz = Nrm[3 * k + 2];
+    F[3 * k] = fn * nx + fsx;
+    F[3 * k + 1] = fn * ny + fsy;
+    F[3 * k + 2] = fn * nz + fsz;
+    M[3 * k] = -(ny * fsz - nz * fsy);
+    M[3 * k + 1] = -(nz * fsx - nx * fsz);
+    M[3 * k + 2] = -(nx * fsy - ny * fsx);
   };
 
   // Blocks of eight contacts whose vectorised body holds only 8-byte values: a one-byte or
@@ -170,30 +227,43 @@ bool contact_kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, 
   constexpr std::int64_t lanes = 8;
   std::int64_t k = k0;
   for (; k + lanes <= k1; k += lanes) {
-    std::int64_t ia[lanes], ib[lanes], state[lanes], full_law[lanes];
+    std::int64_t ia[lanes], ib[lanes], state[lanes], full_law[lanes], slides[lanes];
     double reach[lanes];
     for (std::int64_t j = 0; j < lanes; ++j) {
       ia[j] = 3 * static_cast<std::int64_t>(A[k + j]);
       ib[j] = 3 * static_cast<std::int64_t>(B[k + j]);
       state[j] = static_cast<std::int64_t>(State[k + j]);
-      reach[j] = release_reach(k + j);
+      reach[j] = WithBroken ? release_reach(k + j) : 0.0;  // (only a broken contact is released)
     }
 #pragma omp simd reduction(| : overlapped)
     for (std::int64_t j = 0; j < lanes; ++j)
-      overlapped |= contact(k + j, ia[j], ib[j], state[j], reach[j], full_law[j]);
+      overlapped |= contact(k + j, ia[j], ib[j], state[j], reach[j], full_law[j], slides[j]);
     for (std::int64_t j = 0; j < lanes; ++j) {
       needs_full_law[k + j] = static_cast<std::uint8_t>(full_law[j]);
       Fail[k + j] = FailureMode::none;
+      if (slides[j]) slide_at_limit(k + j);
     }
   }
   for (; k < k1; ++k) {
-    std::int64_t full_law;
+    std::int64_t full_law, slides;
     overlapped |= contact(k, 3 * static_cast<std::int64_t>(A[k]), 3 * static_cast<std::int64_t>(B[k]),
-                          static_cast<std::int64_t>(State[k]), release_reach(k), full_law);
+                          static_cast<std::int64_t>(State[k]), release_reach(k), full_law, slides);
     needs_full_law[k] = static_cast<std::uint8_t>(full_law);
     Fail[k] = FailureMode::none;
+    if (slides) slide_at_limit(k);
   }
   return overlapped != 0;
+}
+
+bool contact_kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, std::int64_t k1,
+                           const ContactKernelSettings& settings, std::uint8_t* needs_full_law) {
+  // (a branch-free scan, which the compiler vectorises: a short-circuit one cost 5% of a step)
+  unsigned broken = 0;
+  const BondState* state = c.state.data();
+  for (std::int64_t k = k0; k < k1; ++k)
+    broken |= static_cast<unsigned>(state[k] == BondState::cohesionless) | static_cast<unsigned>(state[k] == BondState::residual);
+  return broken && settings.broken_contacts ? kernel_forces<true>(s, c, k0, k1, settings, needs_full_law)
+                : kernel_forces<false>(s, c, k0, k1, settings, needs_full_law);
 }
 
 }  // namespace dem

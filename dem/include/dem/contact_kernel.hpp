@@ -21,6 +21,11 @@
 // touch is finished here (no force, history kept). The caller runs the full law
 // (apply_contact_law) on the flagged ones, so the physics stays in contact_law.hpp and the kernel
 // is only its fast path; both agree to round-off (tested).
+//
+// A block without a broken contact (every block before crack initiation, unless a pair has come
+// within its new-contact distance) runs the intact-bond kernel alone, as before stop 37 bit for
+// bit: the broken contacts' selects cost ~8% of a step where nothing needs them. Its separated
+// pairs then go to the full law, which leaves them at once.
 #pragma once
 
 #include "dem/contact_list.hpp"
