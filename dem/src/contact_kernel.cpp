@@ -45,6 +45,16 @@ bool kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, std::int
   // lambda (R_A + R_B), or R_A + R_B with factor 1), computed before the vectorised body.
   const double release_factor = settings.release_factor;
   const auto release_reach = [&](std::int64_t k) { return release_factor * (R[A[k]] + R[B[k]]); };
+  // Contact k's force on B, F_n n + F_s, and its moment direction n x (shear force on A) = n x (-F_s).
+  const auto write_force = [&](std::int64_t k, double fn, double nx, double ny, double nz, double fsx, double fsy,
+                               double fsz) __attribute__((always_inline)) {
+    F[3 * k] = fn * nx + fsx;
+    F[3 * k + 1] = fn * ny + fsy;
+    F[3 * k + 2] = fn * nz + fsz;
+    M[3 * k] = -(ny * fsz - nz * fsy);
+    M[3 * k + 1] = -(nz * fsx - nx * fsz);
+    M[3 * k + 2] = -(nx * fsy - ny * fsx);
+  };
   // One contact's step (ia, ib: 3 a, 3 b; state: its BondState; reach: the D_eq it would be born
   // with, part of its release distance). Writes to `full_law` whether the full law must take the
   // contact over; returns whether it finished with an overlap past the limit.
@@ -122,13 +132,7 @@ bool kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, std::int
       Nrm[3 * k] = select_bits(keep, ox, nx);
       Nrm[3 * k + 1] = select_bits(keep, oy, ny);
       Nrm[3 * k + 2] = select_bits(keep, oz, nz);
-      F[3 * k] = fn * nx + fsx;
-      F[3 * k + 1] = fn * ny + fsy;
-      F[3 * k + 2] = fn * nz + fsz;
-      // n x (shear force on A) = n x (-fs)
-      M[3 * k] = -(ny * fsz - nz * fsy);
-      M[3 * k + 1] = -(nz * fsx - nx * fsz);
-      M[3 * k + 2] = -(nx * fsy - ny * fsx);
+      write_force(k, fn, nx, ny, nz, fsx, fsy, fsz);
       Dist[k] = d;
       return static_cast<std::int64_t>(!full & (fn > overlap_limit * kn * Deq[k]));
     } else {
@@ -210,13 +214,7 @@ bool kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, std::int
     fsx *= scale;
     fsy *= scale;
     fsz *= scale;
-    const double nx = Nrm[3 * k], ny = Nrm[3 * k + 1], nz = Nrm[3 * k + 2];
-    F[3 * k] = fn * nx + fsx;
-    F[3 * k + 1] = fn * ny + fsy;
-    F[3 * k + 2] = fn * nz + fsz;
-    M[3 * k] = -(ny * fsz - nz * fsy);
-    M[3 * k + 1] = -(nz * fsx - nx * fsz);
-    M[3 * k + 2] = -(nx * fsy - ny * fsx);
+    write_force(k, fn, Nrm[3 * k], Nrm[3 * k + 1], Nrm[3 * k + 2], fsx, fsy, fsz);
   };
 
   // Blocks of eight contacts whose vectorised body holds only 8-byte values: a one-byte or
