@@ -31,7 +31,8 @@ cases=(
 )
 mkdir -p "$work"
 [ -f "$work/packing/packing.csv" ] || "$old" pack "${small[@]}" --out "$work/packing" > /dev/null
-# summary.json without its wall-clock fields and without the effect catalogue's keys (new keys that
+# summary.json without its wall-clock fields, its thread count (a setting: results are bit-identical
+# for any thread count, tested) and the effect catalogue's keys (new keys that
 # an older binary does not write; their defaults switch nothing on).
 strip() {
   python3 - "$1" <<'PY'
@@ -39,7 +40,7 @@ import json, sys
 def clean(x):
     if isinstance(x, dict):
         return {k: clean(v) for k, v in x.items()
-                if k not in ("wall_s", "setup_s", "coupling_update_s", "effects") and not k.endswith("_wall_s")}
+                if k not in ("wall_s", "setup_s", "coupling_update_s", "effects", "threads") and not k.endswith("_wall_s")}
     return [clean(v) for v in x] if isinstance(x, list) else x
 print(json.dumps(clean(json.load(open(sys.argv[1]))), indent=1, sort_keys=True))
 PY

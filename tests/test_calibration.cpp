@@ -130,6 +130,27 @@ TEST(Calibration, HistoryResumesAndRefusesOtherSettings) {
   EXPECT_EQ(again.evaluations().size(), 2u);
 }
 
+// A run's engine revision follows the arithmetic it takes (dem/engine_revision.hpp): revision 3
+// changed only runs with bond moments; the paper's model and every other effect are revision 2's.
+// The settings of calibrate and of the measured-data loop carry their base's revision, which a
+// resumed history must match.
+TEST(Calibration, EngineRevisionFollowsTheArithmeticARunTakes) {
+  dem::Parameters p;
+  EXPECT_EQ(dem::engine_revision_of(p), 2);
+  p.effects["rolling_resistance.rolling_friction"] = 0.3;  // rolling springs, but on broken contacts only
+  p.effects["bond_moments.moment_contribution"] = 1.0;     // no spring: no moment
+  EXPECT_EQ(dem::engine_revision_of(p), 2);
+  p.effects["bond_moments.twisting_stiffness_factor"] = 0.5;
+  EXPECT_EQ(dem::engine_revision_of(p), 3);
+  p.effects.erase("bond_moments.twisting_stiffness_factor");
+  p.effects["bond_moments.bending_stiffness_factor"] = 1.0;
+  EXPECT_EQ(dem::engine_revision_of(p), dem::engine_revision);
+  StrengthCalibrationSettings s;
+  EXPECT_EQ(s.as_json().at("engine_revision"), 2);
+  s.base = p;
+  EXPECT_EQ(s.as_json().at("engine_revision"), 3);
+}
+
 // On a smooth bowl in 3 dimensions with its minimum inside the box, 8 space-filling points and 12
 // proposed in batches of 2 come within 0.05 of the minimiser in unit-cube distance (20 uniform
 // random points do with probability 1%) and at least halve the start design's best distance

@@ -5,6 +5,7 @@
 // rotating fast) must go to the full law.
 #include "dem/contact_kernel.hpp"
 #include "dem/contact_list.hpp"
+#include "dem/effects.hpp"
 #include "dem/packing.hpp"
 #include "dem/random.hpp"
 #include "dem/simulation.hpp"
@@ -12,15 +13,19 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+
 using namespace dem;
 
 namespace {
 
 // The small bonded specimen with every sphere moving: random velocities and spins of the given
 // size excite stretching, shear, rolling and twisting of every bond.
+// The input's effects act on the bonds as a specimen's do (effects_on_bonded).
 Simulation shaken(const Parameters& p, bool kernel, double speed, double spin) {
   Particles s = test_support::small_packing();
   ContactList c = bond_within_interaction_range(p.contact, s);
+  effects_on_bonded(p, s, c);
   Simulation sim(std::move(s), std::move(c), p);
   sim.set_contact_kernel(kernel);
   Random rng(11);
@@ -38,15 +43,47 @@ Simulation shaken(const Parameters& p, bool kernel, double speed, double spin) {
 struct FastAndFull {
   Simulation fast, full;
 };
-FastAndFull run_both(double tensile_strength, double cohesion, double speed, double spin, int steps) {
+FastAndFull run_both(double tensile_strength, double cohesion, double speed, double spin, int steps,
+                     double bond_moments = 0.0) {
   Parameters p = test_support::small_specimen();
   p.integration.local_damping = 0.0;
+  // Effect bond_moments: bending and twisting springs of beta times a beam of the bond's section.
+  if (bond_moments > 0.0)
+    for (const char* key : {"bond_moments.bending_stiffness_factor", "bond_moments.twisting_stiffness_factor"})
+      p.effects[key] = bond_moments;
   p.contact.tensile_strength = tensile_strength;
   p.contact.cohesion = cohesion;
   FastAndFull r{shaken(p, true, speed, spin), shaken(p, false, speed, spin)};
   r.fast.run(steps);
   r.full.run(steps);
   return r;
+}
+
+// One step of `full` (the full law on every contact) that does not rebuild the neighbour list, so
+// that contact k is the same pair before and after it, and the kernel run on a copy of the list
+// from the state before that step: the copy after the kernel, its flags and the settings used.
+// Empty when 50 steps in a row rebuilt the list.
+struct KernelStep {
+  ContactList fast;
+  std::vector<std::uint8_t> flagged;
+  ContactKernelSettings settings;
+};
+std::optional<KernelStep> kernel_beside_a_full_law_step(Simulation& full, const Parameters& p, bool bond_moments) {
+  for (int tries = 0; tries < 50; ++tries) {
+    const Particles before = full.particles();
+    KernelStep k{full.contacts(), {}, {}};
+    const std::int64_t rebuilds = full.n_neighbour_rebuilds();
+    full.step();
+    if (full.n_neighbour_rebuilds() != rebuilds) continue;
+    k.settings.dt = full.time_step();
+    k.settings.overlap_limit = p.integration.overlap_limit;
+    k.settings.release_factor = new_contact_distance_factor(p.contact);
+    k.settings.bond_moments = bond_moments;
+    k.flagged.assign(k.fast.size(), 0);
+    contact_kernel_forces(before, k.fast, 0, static_cast<std::int64_t>(k.fast.size()), k.settings, k.flagged.data());
+    return k;
+  }
+  return std::nullopt;
 }
 
 double max_relative_difference(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
@@ -88,6 +125,108 @@ TEST(ContactKernel, HandsFailuresToTheFullLaw) {
   EXPECT_LT(max_relative_difference(fast.particles().position, full.particles().position), 1e-10);
 }
 
+// With bond moments (stop 39: the kernel advances them; before, such runs took the full law on every
+// contact): the same agreement, the moments included. The spheres spin at up to 1 rad/s against
+// each other, so the springs carry moments of order k_b * 1e-5 rad, and the torques they exert
+// count as much as the shear forces' (Eq. 3).
+TEST(ContactKernel, FollowsTheFullLawWithBondMoments) {
+  const auto [fast, full] = run_both(1e12, 1e12, 1e-3, 1.0, 500, 1.0);
+  ASSERT_TRUE(full.contacts().bond_moment_springs);
+  double largest = 0.0;
+  for (const Vec3& m : full.contacts().bond_moment) largest = std::max(largest, m.norm());
+  ASSERT_GT(largest, 0.0);
+  EXPECT_LT(max_relative_difference(fast.particles().position, full.particles().position), 1e-12);
+  EXPECT_LT(max_relative_difference(fast.contacts().bond_moment, full.contacts().bond_moment), 2e-6);
+  EXPECT_LT(max_relative_difference(fast.contacts().force_on_b, full.contacts().force_on_b), 2e-6);
+  EXPECT_LT(max_relative_difference(fast.particles().torque, full.particles().torque), 2e-6);
+}
+
+// Weak bonds with moment springs shaken apart: the moments' rim loads (Eqs. 4-5 at the rim of A_c)
+// break bonds besides the forces; the kernel hands each failure to the full law, so both paths
+// break the same bonds, in tension and in shear, and the broken contacts carry no bond moment.
+TEST(ContactKernel, HandsBondMomentFailuresToTheFullLaw) {
+  const auto [fast, full] = run_both(2e6, 5e6, 0.5, 1.0, 300, 1.0);
+  std::printf("failures with bond moments: %d tensile, %d shear\n", static_cast<int>(full.n_failures(FailureMode::tensile)),
+              static_cast<int>(full.n_failures(FailureMode::shear)));
+  ASSERT_GT(full.n_failures(FailureMode::tensile), 10);
+  ASSERT_GT(full.n_failures(FailureMode::shear), 5);
+  EXPECT_EQ(fast.n_failures(FailureMode::tensile), full.n_failures(FailureMode::tensile));
+  EXPECT_EQ(fast.n_failures(FailureMode::shear), full.n_failures(FailureMode::shear));
+  for (const BondState st : {BondState::bonded, BondState::cohesionless, BondState::residual, BondState::separated})
+    EXPECT_EQ(fast.contacts().count(st), full.contacts().count(st)) << static_cast<int>(st);
+  const ContactList& c = fast.contacts();
+  for (std::size_t k = 0; k < c.size(); ++k)
+    if (c.state[k] != BondState::bonded) {
+      ASSERT_EQ(c.bond_moment[k], Vec3::Zero()) << "contact " << k;
+    }
+  EXPECT_LT(max_relative_difference(fast.particles().position, full.particles().position), 1e-10);
+}
+
+// One step of bonds with moment springs from the same state: the kernel called on the list, and
+// the full law. The kernel must finish most bonds (a kernel that flagged them all would pass the
+// tests above), each with the full law's force and moment to round-off, and a bond whose rim load
+// reaches its strength must be flagged although its forces alone are within it.
+TEST(ContactKernel, FinishesBondsWithMomentsAsTheFullLawDoes) {
+  Parameters p = test_support::small_specimen();
+  p.integration.local_damping = 0.0;
+  p.effects["bond_moments.bending_stiffness_factor"] = 1.0;
+  p.effects["bond_moments.twisting_stiffness_factor"] = 1.0;
+  Simulation full = shaken(p, false, 1e-3, 1.0);
+  full.run(200);
+  {
+    auto step = kernel_beside_a_full_law_step(full, p, true);
+    ASSERT_TRUE(step) << "every step rebuilt the neighbour list";
+    const ContactList& fast = step->fast;
+    const std::vector<std::uint8_t>& flagged = step->flagged;
+    ContactKernelSettings settings = step->settings;
+    const ContactList& law = full.contacts();
+    int bonds = 0, finished = 0;
+    double largest = 0.0, worst = 0.0;
+    for (std::size_t k = 0; k < law.size(); ++k) largest = std::max(largest, law.bond_moment[k].norm());
+    for (std::size_t k = 0; k < law.size(); ++k) {
+      if (fast.state[k] != BondState::bonded) continue;
+      ++bonds;
+      if (flagged[k]) continue;
+      ++finished;
+      const double dm = (fast.bond_moment[k] - law.bond_moment[k]).norm() / largest;
+      const double df = (fast.force_on_b[k] - law.force_on_b[k]).norm() / (law.force_on_b[k].norm() + 1e-12);
+      worst = std::max(worst, dm);
+      EXPECT_LT(dm, 1e-9) << "contact " << k;
+      EXPECT_LT(df, 1e-6) << "contact " << k;
+    }
+    EXPECT_GT(finished, 0.95 * bonds);
+    std::printf("bonds %d, finished by the kernel %d; worst moment difference %.3g of the largest moment\n", bonds,
+                finished, worst);
+
+    // The bond whose bending moment's rim load most exceeds its compression, its tensile limit T A_c
+    // set between its normal force's pull and that plus the rim load: the forces alone pass Eq. 4,
+    // the rim does not.
+    ContactList rim = full.contacts();
+    const Particles now = full.particles();
+    const auto pull_with_rim = [&](std::size_t k) {  // -F_n + the rim load, and -F_n alone
+      const Vec3 m = rim.bond_moment[k], n = rim.normal[k];
+      const double fn = rim.kn(k) * (rim.equilibrium_distance[k] - (now.position[rim.b[k]] - now.position[rim.a[k]]).norm());
+      return std::make_pair(-fn + 4.0 * rim.rim_moment_factor[k] * (m - m.dot(n) * n).norm(), -fn);
+    };
+    std::size_t most = 0;
+    for (std::size_t k = 0; k < rim.size(); ++k)
+      if (rim.state[k] == BondState::bonded && pull_with_rim(k).first > pull_with_rim(most).first) most = k;
+    const auto [with_rim, alone] = pull_with_rim(most);
+    ASSERT_GT(with_rim, std::max(0.0, alone));
+    rim.tensile_force_limit[most] = 0.5 * (std::max(0.0, alone) + with_rim);
+    rim.cohesion_force[most] = 1e12;
+    std::vector<std::uint8_t> flagged_rim(rim.size());
+    contact_kernel_forces(now, rim, 0, static_cast<std::int64_t>(rim.size()), settings, flagged_rim.data());
+    EXPECT_TRUE(flagged_rim[most]);
+    settings.bond_moments = false;  // without the moments' rim loads the same bond passes
+    ContactList no_rim = full.contacts();
+    no_rim.tensile_force_limit[most] = rim.tensile_force_limit[most];
+    no_rim.cohesion_force[most] = 1e12;
+    contact_kernel_forces(now, no_rim, 0, static_cast<std::int64_t>(no_rim.size()), settings, flagged_rim.data());
+    EXPECT_FALSE(flagged_rim[most]);
+  }
+}
+
 TEST(ContactKernel, HandsFastRotationsToTheFullLaw) {
   // Spins of up to 3 x 10^6 rad/s twist contacts by up to 0.08 rad per step and relative speeds of
   // up to 20 m/s turn their normals by up to 4e-4 rad per step, past the kernel's small-angle
@@ -110,19 +249,11 @@ TEST(ContactKernel, FinishesBrokenContactsAsTheFullLawDoes) {
   p.contact.cohesion = 5e6;
   Simulation full = shaken(p, false, 0.2, 1.0);
   full.run(300);
-  // A step without a neighbour-list rebuild, so that contact k is the same pair before and after.
-  for (int tries = 0; tries < 50; ++tries) {
-    const Particles before = full.particles();
-    ContactList fast = full.contacts();
-    const std::int64_t rebuilds = full.n_neighbour_rebuilds();
-    full.step();
-    if (full.n_neighbour_rebuilds() != rebuilds) continue;
-    ContactKernelSettings settings;
-    settings.dt = full.time_step();
-    settings.overlap_limit = p.integration.overlap_limit;
-    settings.release_factor = new_contact_distance_factor(p.contact);
-    std::vector<std::uint8_t> flagged(fast.size());
-    contact_kernel_forces(before, fast, 0, static_cast<std::int64_t>(fast.size()), settings, flagged.data());
+  {
+    const auto step = kernel_beside_a_full_law_step(full, p, false);
+    ASSERT_TRUE(step) << "every step rebuilt the neighbour list";
+    const ContactList& fast = step->fast;
+    const std::vector<std::uint8_t>& flagged = step->flagged;
     const ContactList& law = full.contacts();
     double worst = 0.0;  // the largest difference, in units of the round-off bound below
     int pressed = 0, sliding = 0, opened = 0, separated = 0, flagged_broken = 0;
@@ -170,9 +301,7 @@ TEST(ContactKernel, FinishesBrokenContactsAsTheFullLawDoes) {
     std::printf("finished by the kernel: %d pressed, %d sliding, %d opened, %d separated; flagged broken %d; "
                 "worst difference %.3g of the round-off bound\n",
                 pressed, sliding, opened, separated, flagged_broken, worst);
-    return;
   }
-  FAIL() << "every step rebuilt the neighbour list";
 }
 
 TEST(ContactKernel, HandsAnOpenedContactPastItsReleaseDistanceToTheFullLaw) {

@@ -89,13 +89,28 @@ TEST(MeasuredLoopSlow, ALoadCellOffsetStaysUnexplained) {
 
 // No effect: the residual is the noise and the model's own scatter, and nothing is added. Then the
 // loop is cut back to its first two model runs and resumed: the same outcome, those two read back.
+// The dataset, made in the platens' reading, says it does not know its strain measure: the loop
+// reads it as the platens' and checks both readings on the start's realizations; the reading the
+// curves were made in scores lower (on the quick specimen the platens read a seating toe that the
+// gauges do not: CalibrationRun.QuickPresetProbesPastTheSeatingToe).
 TEST(MeasuredLoop, AddsNothingWithoutAnEffectAndResumesToTheSameOutcome) {
   const Blind b;
-  const Dataset d = b.make("", 0.0);
+  Dataset d = b.make("", 0.0);
+  ASSERT_EQ(d.strain_measure, StrainMeasure::platen);
+  d.strain_measure = StrainMeasure::unknown;
   const LoopOutcome o = b.loop(d, "none");
   EXPECT_EQ(o.verdict, "nothing_added");
   EXPECT_TRUE(o.fits.empty());
   EXPECT_LE(o.base.all.value, o.chi2_95);
+  EXPECT_EQ(o.strain_measure, "platen");
+  ASSERT_EQ(o.strain_reading_check.size(), 2u);
+  const StrainReadingCheck &platen = o.strain_reading_check[0], &gauge = o.strain_reading_check[1];
+  EXPECT_EQ(platen.reading, "platen");
+  EXPECT_EQ(gauge.reading, "gauge");
+  ASSERT_EQ(platen.chi2.size(), 4u);
+  ASSERT_EQ(gauge.chi2.size(), 4u);
+  EXPECT_EQ(platen.chi2.front(), o.base_realization_chi2.front());  // the loop's own reading, the same scoring
+  EXPECT_GT(*std::min_element(gauge.chi2.begin(), gauge.chi2.end()), *std::max_element(platen.chi2.begin(), platen.chi2.end()));
   // make-dataset writes the unconfined test's gauge E and nu as the laboratory's: each is one term
   // of chi2 beside the 3 tests' 4 segments, and the model's own nu is the laboratory's within noise.
   EXPECT_EQ(o.base.all.segments, 3 * 4 + 2);

@@ -79,8 +79,10 @@ History::History(const std::filesystem::path& file, const json& given_settings, 
     : file_(file), writer_(writer) {
   if (!writer && !resume) return;  // the writer checked and started the file
   // The engine's revision is part of the settings: runs of another revision are other realizations.
+  // The caller's, where it gives one (the revision of its base parameters, dem::engine_revision_of);
+  // else the newest.
   json settings = given_settings;
-  settings["engine_revision"] = dem::engine_revision;
+  if (!settings.contains("engine_revision")) settings["engine_revision"] = dem::engine_revision;
   const bool exists = std::filesystem::exists(file);
   if (exists && !resume)
     throw dem::InputError("'" + file.string() + "' exists; continue it with --resume or give another --out");

@@ -133,6 +133,12 @@ json to_json(const LoopOutcome& o) {
                            {"lateral_strain", o.uncertainty_lateral_strain > 0.0 ? json(o.uncertainty_lateral_strain) : json()},
                            {"stated", o.uncertainty_stated}}},
           {"strain_measure", o.strain_measure},
+          {"strain_reading_check", [&] {
+             json a = json::array();
+             for (const StrainReadingCheck& c : o.strain_reading_check)
+               a.push_back({{"reading", c.reading}, {"chi2_of_start_realizations", c.chi2}, {"segments", c.segments}});
+             return a;
+           }()},
           {"fit", {{"E_target_GPa", o.E_target * 1e-9}, {"E_target_source", o.E_target_source},
                    {"E_c_GPa", o.fitted.contact.E_c * 1e-9}, {"c_MPa", o.fitted.contact.cohesion * 1e-6},
                    {"T_MPa", o.fitted.contact.tensile_strength * 1e-6},
@@ -188,7 +194,18 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
   md << "\n\n";
   md << "Uncertainty per point: stress " << f4(o.uncertainty_stress * 1e-6) << " MPa, strain " << f4(o.uncertainty_strain)
      << (o.uncertainty_stated ? " (stated by the dataset)" : " (not stated: 1% of full scale assumed)") << "; strain measure "
-     << o.strain_measure << ". " << o.runs << " model runs (" << o.reused << " from the history), " << f4(o.wall_s) << " s.\n\n";
+     << o.strain_measure << (o.strain_reading_check.empty() ? "" : " (the dataset does not say: read as the platens')") << ". " << o.runs
+     << " model runs (" << o.reused << " from the history), " << f4(o.wall_s) << " s.\n\n";
+  if (!o.strain_reading_check.empty()) {
+    md << "Strain reading check (no decision reads it): chi2 of the start's realizations, each reading scored with its own scatter:";
+    for (const StrainReadingCheck& c : o.strain_reading_check) {
+      const SampleMoments m = sample_moments(c.chi2);
+      md << " " << c.reading << " " << f4(m.mean) << " +- " << f4(std::sqrt(m.variance)) << " (";
+      for (std::size_t k = 0; k < c.chi2.size(); ++k) md << (k ? ", " : "") << f4(c.chi2[k]);
+      md << "; " << c.segments << " segments);";
+    }
+    md << " state strain_measure in the dataset to fit in the other reading.\n\n";
+  }
   md << "## 1. Fit of the base model\n\nE target " << f4(o.E_target * 1e-9) << " GPa (" << o.E_target_source << "): E_c "
      << f4(o.fitted.contact.E_c * 1e-9) << " GPa; bond strengths c " << f4(o.fitted.contact.cohesion * 1e-6) << " MPa, T "
      << f4(o.fitted.contact.tensile_strength * 1e-6) << " MPa (scaled together to the peaks); phi "

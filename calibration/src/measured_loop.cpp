@@ -6,6 +6,7 @@
 #include "calibration/parameter_set.hpp"
 #include "calibration/strength_calibration.hpp"
 #include "dem/effects.hpp"
+#include "dem/engine_revision.hpp"
 #include "dem/input.hpp"
 #include "dem/measurement.hpp"
 
@@ -64,7 +65,8 @@ json LoopSettings::as_json(const Dataset& d, const std::string& packing) const {
           {"candidates_to_fit", candidates_to_fit},
           {"fit_evaluations", fit_evaluations},
           {"stop_at_first_sufficient", stop_at_first_sufficient},
-          {"extra", extra}};
+          {"extra", extra},
+          {"engine_revision", dem::engine_revision_of(base)}};
   // (A history of the default realizations has no such key: those written before it existed resume.)
   if (realizations != Realizations::strength_scaling) j["realizations"] = realizations_name(realizations);
   return j;
@@ -260,7 +262,11 @@ private:
   }
 
   LoopRun run(const std::string& stage, const std::string& label, const dem::Parameters& p) {
-    const std::string name = "run:" + digest(dem::parameters_as_json(p) + json(pressures_).dump());
+    // A run of a newer arithmetic than the history's base (dem::engine_revision_of: a candidate
+    // with bond moments on a base without) carries its revision in its name.
+    const int revision = dem::engine_revision_of(p);
+    const std::string name = "run:" + digest(dem::parameters_as_json(p) + json(pressures_).dump() +
+                                             (revision > dem::engine_revision_of(s_.base) ? " engine revision " + std::to_string(revision) : ""));
     LoopRun r;
     r.stage = stage;
     r.label = label;
@@ -300,8 +306,10 @@ private:
     double gauge_log_dof = NAN, gauge_nu_dof = NAN;
   };
 
-  void score(LoopRun& r) const { score(r, noise_); }
-  void score(LoopRun& r, const Noise& noise) const {
+  void score(LoopRun& r) const { score(r, noise_, gauge_); }
+  void score(LoopRun& r, const Noise& noise) const { score(r, noise, gauge_); }
+  // (gauge: the computed curves read on the specimen, else from the platens)
+  void score(LoopRun& r, const Noise& noise, bool gauge) const {
     r.residual.clear();
     for (std::size_t k = 0; k < scored_.size(); ++k) {
       const MeasuredTest& t = d_.tests[scored_[k]];
@@ -311,7 +319,7 @@ private:
         errors.peak_model_variance = noise.curves.peak_variance[k];
       }
       if (!noise.curves.lateral_point_variance.empty()) errors.lateral_model_variance = noise.curves.lateral_point_variance[k];
-      r.residual.push_back(curve_residual(measured_curve(t), model_curve(r.points[k], gauge_), t.confining_pressure, errors));
+      r.residual.push_back(curve_residual(measured_curve(t), model_curve(r.points[k], gauge), t.confining_pressure, errors));
     }
     r.all = chi_square(r.residual);
     std::vector<CurveResidual> fit, held;
@@ -369,14 +377,15 @@ private:
   // for both specimens, measured and computed (calibration/model_scatter.hpp); the moduli's
   // (calibration/modulus_evidence.hpp): the unconfined test's gauge E, and the curves' slopes
   // pooled over the tests (each test's variance of ln E has the same degrees of freedom: their mean).
-  Noise scatter_of(const std::vector<LoopRun>& runs) const {
+  Noise scatter_of(const std::vector<LoopRun>& runs) const { return scatter_of(runs, gauge_); }
+  Noise scatter_of(const std::vector<LoopRun>& runs, bool gauge_reading) const {
     Noise n;
     std::vector<Curve> measured;
     for (std::size_t i : scored_) measured.push_back(measured_curve(d_.tests[i]));
     std::vector<std::vector<Curve>> curves;
     for (const LoopRun& r : runs) {
       curves.emplace_back();
-      for (const EnvelopePoint& e : r.points) curves.back().push_back(model_curve(e, gauge_));
+      for (const EnvelopePoint& e : r.points) curves.back().push_back(model_curve(e, gauge_reading));
     }
     n.curves = pooled_model_scatter(measured, pressures_, curves, specimens_in_residual);
     std::vector<double> gauge, nu;
@@ -393,7 +402,7 @@ private:
     int tests = 0;
     for (std::size_t k = 0; k < scored_.size(); ++k) {
       std::vector<double> E;
-      for (const LoopRun& r : runs) E.push_back(model_curve_modulus(r, k));
+      for (const LoopRun& r : runs) E.push_back(model_curve_modulus(r, k, gauge_reading));
       const double vk = log_moments(E).variance;
       if (std::isfinite(vk)) {
         v += vk;
@@ -423,13 +432,46 @@ private:
       o_.base_realization_chi2.push_back(r.all.value);
     }
     start = realizations_.front();
+    // A run's own line scored it with the scatter measured before it (none, at the start: no term
+    // of the laboratory E and nu); the realizations are the base's null runs, scored with theirs.
+    say_chi2("the realizations with their scatter", o_.base_realization_chi2, start.all.segments);
+  }
+
+  void say_chi2(const std::string& what, const std::vector<double>& chi2, int segments) const {
+    if (!say_) return;
+    std::ostringstream os;
+    os << std::setprecision(4) << "[fit] " << what << ": chi2";
+    for (std::size_t k = 0; k < chi2.size(); ++k) os << (k ? ", " : " ") << chi2[k];
+    os << " over " << segments << " segments";
+    say_(os.str());
+  }
+
+  // A dataset that does not say how its axial strain was measured is read as the platens' (the
+  // ram's displacement over the specimen's height, what a laboratory reports when it names
+  // nothing); the start's realizations are then scored in both readings, each with its own
+  // scatter, so the report says which one the curves favour. No decision reads it: a reading is
+  // the dataset's to state (strain_measure), not the fit's to choose.
+  void check_strain_reading() {
+    for (const bool gauge : {false, true}) {
+      const Noise noise = scatter_of(realizations_, gauge);
+      StrainReadingCheck c;
+      c.reading = gauge ? "gauge" : "platen";
+      for (LoopRun r : realizations_) {
+        score(r, noise, gauge);
+        c.chi2.push_back(r.all.value);
+        c.segments = r.all.segments;
+      }
+      say_chi2("strain reading check, " + c.reading, c.chi2, c.segments);
+      o_.strain_reading_check.push_back(std::move(c));
+    }
   }
 
   // The slope of test k's computed curve over the measured curve's linear segment (the stress range
   // between toe_end_fraction and linear_end_fraction of its peak deviator), or over the same
   // fractions of its own peak when that is lower (computed_curve_modulus).
-  double model_curve_modulus(const LoopRun& r, std::size_t k) const {
-    const Curve c = model_curve(r.points[k], gauge_);
+  double model_curve_modulus(const LoopRun& r, std::size_t k) const { return model_curve_modulus(r, k, gauge_); }
+  double model_curve_modulus(const LoopRun& r, std::size_t k, bool gauge) const {
+    const Curve c = model_curve(r.points[k], gauge);
     const double p = pressures_[k];
     return computed_curve_modulus(c.strain, c.sigma_1, p, toe_end_fraction, linear_end_fraction, d_.tests[scored_[k]].peak_sigma_1 - p).E;
   }
@@ -494,6 +536,7 @@ private:
     dem::Parameters p = s_.base;
     LoopRun r = run("fit", "start", p);
     measure_scatter(p, r);
+    if (d_.strain_measure == StrainMeasure::unknown) check_strain_reading();
     // Each rescale is kept only if it lowers chi2 (the model's moduli and peaks scatter between
     // realizations: a step read off one realization can overshoot), and moves by at most 2x. The
     // first step reads the mean of the four realizations.

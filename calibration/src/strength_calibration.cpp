@@ -4,6 +4,7 @@
 #include "calibration/job_pool.hpp"
 #include "calibration/model_scatter.hpp"
 #include "dem/bonded_specimen.hpp"
+#include "dem/engine_revision.hpp"
 #include "dem/input.hpp"
 #include "dem/laboratory_test.hpp"
 #include "dem/packing.hpp"
@@ -43,7 +44,8 @@ nlohmann::json StrengthCalibrationSettings::as_json() const {
           {"seed", seed},
           {"base_parameters", nlohmann::json::parse(dem::parameters_as_json(base))},
           {"packing", packing_fingerprint},
-          {"extra", extra}};
+          {"extra", extra},
+          {"engine_revision", dem::engine_revision_of(base)}};
   if (replicates > 1) j["replicates"] = replicates;  // absent at 1: histories written before it stay valid
   return j;
 }

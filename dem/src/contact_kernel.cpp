@@ -16,8 +16,10 @@ inline __attribute__((always_inline)) double select_bits(std::uint64_t mask, dou
 // The kernel over contacts [k0, k1). WithBroken = false: intact bonds only (every other contact is
 // flagged), the kernel as it was before stop 37, bit for bit, which costs less where a block holds
 // no broken contact (before crack initiation: the elastic stage runs ~8% faster without the
-// broken contacts' selects); true: broken contacts and separated pairs too.
-template <bool WithBroken>
+// broken contacts' selects); true: broken contacts and separated pairs too. WithMoments: the
+// bonds' bending and twisting springs (effect bond_moments) advanced as advance_bond_moment does
+// and their rim loads in the strength tests; false: the code as it was, bit for bit.
+template <bool WithBroken, bool WithMoments>
 bool kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, std::int64_t k1,
                    const ContactKernelSettings& settings, std::uint8_t* needs_full_law) {
   const double dt = settings.dt, overlap_limit = settings.overlap_limit;
@@ -41,6 +43,11 @@ bool kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, std::int
   double* __restrict Dist = c.distance.data();
   FailureMode* __restrict Fail = c.failure.data();
   const double* __restrict R = s.radius.data();
+  // The bond moments' fields exist only once a bond moment was enabled (ContactList).
+  double* __restrict BM = WithMoments ? c.bond_moment.front().data() : nullptr;
+  const double* __restrict Kbend = WithMoments ? c.bending_stiffness.data() : nullptr;
+  const double* __restrict Ktwist = WithMoments ? c.twisting_stiffness.data() : nullptr;
+  const double* __restrict Rim = WithMoments ? c.rim_moment_factor.data() : nullptr;
   // The D_eq a contact would be born with (new_contact_equilibrium_distance, Sec. 2.1), part of its
   // release distance, computed before the vectorised body; only a broken contact is released.
   const double release_factor = settings.release_factor;
@@ -56,6 +63,25 @@ bool kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, std::int
     M[3 * k] = -(ny * fsz - nz * fsy);
     M[3 * k + 1] = -(nz * fsx - nx * fsz);
     M[3 * k + 2] = -(nx * fsy - ny * fsx);
+  };
+  // carry_shear_displacement's small-angle forms on plain doubles: (x, y, z) rotated n_old -> n
+  // (k = n_old x n, cth = n_old . n, s2 = |k|^2), then twisted about n by `angle`, and its
+  // round-off normal part removed. A shear displacement and a bond's bending moment ride alike.
+  const auto carry = [](double& x, double& y, double& z, double kx, double ky, double kz, double cth, double s2, double nx,
+                        double ny, double nz, double angle) __attribute__((always_inline)) {
+    const double kv = (kx * x + ky * y + kz * z) * (0.5 * (1.0 + 0.25 * s2));
+    const double r1x = cth * x + (ky * z - kz * y) + kx * kv;
+    const double r1y = cth * y + (kz * x - kx * z) + ky * kv;
+    const double r1z = cth * z + (kx * y - ky * x) + kz * kv;
+    const double a2 = angle * angle;
+    const double sn = angle * (1.0 - a2 / 6.0), co = 1.0 - 0.5 * a2;
+    x = co * r1x + sn * (ny * r1z - nz * r1y);
+    y = co * r1y + sn * (nz * r1x - nx * r1z);
+    z = co * r1z + sn * (nx * r1y - ny * r1x);
+    const double vn = nx * x + ny * y + nz * z;
+    x -= nx * vn;
+    y -= ny * vn;
+    z -= nz * vn;
   };
   // One contact's step (ia, ib: 3 a, 3 b; state: its BondState; reach: the D_eq it would be born
   // with, part of its release distance). Writes to `full_law` whether the full law must take the
@@ -92,21 +118,9 @@ bool kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, std::int
     const double kx = oy * nz - oz * ny, ky = oz * nx - ox * nz, kz = ox * ny - oy * nx;
     const double cth = ox * nx + oy * ny + oz * nz;
     const double s2 = kx * kx + ky * ky + kz * kz;
-    const double ku = (kx * ux + ky * uy + kz * uz) * (0.5 * (1.0 + 0.25 * s2));
-    const double r1x = cth * ux + (ky * uz - kz * uy) + kx * ku;
-    const double r1y = cth * uy + (kz * ux - kx * uz) + ky * ku;
-    const double r1z = cth * uz + (kx * uy - ky * ux) + kz * ku;
     // ... then the twist about n by the mean spin
     const double twist = 0.5 * ((wax + wbx) * mx + (way + wby) * my + (waz + wbz) * mz) * dt;
-    const double t2 = twist * twist;
-    const double sn = twist * (1.0 - t2 / 6.0), co = 1.0 - 0.5 * t2;
-    ux = co * r1x + sn * (ny * r1z - nz * r1y);
-    uy = co * r1y + sn * (nz * r1x - nx * r1z);
-    uz = co * r1z + sn * (nx * r1y - ny * r1x);
-    const double un = nx * ux + ny * uy + nz * uz;
-    ux -= nx * un;
-    uy -= ny * un;
-    uz -= nz * un;
+    carry(ux, uy, uz, kx, ky, kz, cth, s2, nx, ny, nz, twist);
     const double dun = nx * dux + ny * duy + nz * duz;
     ux += dux - nx * dun;
     uy += duy - ny * dun;
@@ -115,13 +129,49 @@ bool kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, std::int
     const double kn = normal_stiffness(E_c, Deq[k]), ks = ks_kn * kn;
     const double fn = kn * (Deq[k] - d);
     const double fsx = -ks * ux, fsy = -ks * uy, fsz = -ks * uz;
+    // advance_bond_moment (a bond's, used only where the contact is bonded): the stored moment's
+    // bending part carried n_old -> n by the rotation that carries u_s, then twisted about n by
+    // the mean spin; the step's relative rotation split on the mid-step normal m; the rim loads of
+    // Eqs. 4-5 (BondRimLoad). Small-angle forms as above, with the spin's own limit.
+    double Mx = 0.0, My = 0.0, Mz = 0.0, rim_tension = 0.0, rim_shear = 0.0;
+    bool spun = false;
+    if constexpr (WithMoments) {
+      const double Mx0 = BM[3 * k], My0 = BM[3 * k + 1], Mz0 = BM[3 * k + 2];
+      const double twist_old = Mx0 * ox + My0 * oy + Mz0 * oz;
+      double b1x = Mx0 - twist_old * ox, b1y = My0 - twist_old * oy, b1z = Mz0 - twist_old * oz;
+      // (the bending part's own twist angle is taken about n, as advance_bond_moment takes it)
+      const double spin = 0.5 * ((wax + wbx) * nx + (way + wby) * ny + (waz + wbz) * nz) * dt;
+      carry(b1x, b1y, b1z, kx, ky, kz, cth, s2, nx, ny, nz, spin);
+      const double thx = (wbx - wax) * dt, thy = (wby - way) * dt, thz = (wbz - waz) * dt;
+      const double tht = thx * mx + thy * my + thz * mz;
+      const double tbx = thx - tht * mx, tby = thy - tht * my, tbz = thz - tht * mz;
+      const double tbn = nx * tbx + ny * tby + nz * tbz;
+      const double kbend = Kbend[k];
+      b1x -= kbend * (tbx - nx * tbn);
+      b1y -= kbend * (tby - ny * tbn);
+      b1z -= kbend * (tbz - nz * tbn);
+      const double twist_new = twist_old - Ktwist[k] * tht;
+      Mx = b1x + twist_new * nx;
+      My = b1y + twist_new * ny;
+      Mz = b1z + twist_new * nz;
+      rim_tension = 4.0 * Rim[k] * std::sqrt(b1x * b1x + b1y * b1y + b1z * b1z);
+      rim_shear = 2.0 * Rim[k] * std::abs(twist_new);
+      spun = !(std::abs(spin) < 1e-4);
+    }
     // Eq. 4 and Eq. 5 as tests: a failure is the full law's to handle. Bitwise operators and
     // selects instead of branches keep the loop straight-line, which is what lets it vectorise.
     const double strength = Coh[k] + fn * tan_phi;
     if constexpr (!WithBroken) {
-      const bool full = !is_bonded | (fn < -T[k]) | (strength < 0.0) |
-                        (fsx * fsx + fsy * fsy + fsz * fsz > strength * strength) | !(dn2 < 1e-8) | !(s2 < 1e-8) |
-                        !(std::abs(twist) < 1e-4);
+      bool full;
+      if constexpr (WithMoments) {
+        const double fs2 = fsx * fsx + fsy * fsy + fsz * fsz, fs_rim = std::sqrt(fs2) + rim_shear;
+        const double shear_load2 = select_bits(-static_cast<std::uint64_t>(rim_shear == 0.0), fs2, fs_rim * fs_rim);
+        full = !is_bonded | (fn - rim_tension < -T[k]) | (strength < 0.0) | (shear_load2 > strength * strength) |
+               !(dn2 < 1e-8) | !(s2 < 1e-8) | !(std::abs(twist) < 1e-4) | spun;
+      } else {
+        full = !is_bonded | (fn < -T[k]) | (strength < 0.0) | (fsx * fsx + fsy * fsy + fsz * fsz > strength * strength) |
+               !(dn2 < 1e-8) | !(s2 < 1e-8) | !(std::abs(twist) < 1e-4);
+      }
       full_law = full;
       slides_out = 0;
       // The history (u_s, n) of a flagged contact stays as it was; its outputs are overwritten by
@@ -134,13 +184,25 @@ bool kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, std::int
       Nrm[3 * k] = select_bits(keep, ox, nx);
       Nrm[3 * k + 1] = select_bits(keep, oy, ny);
       Nrm[3 * k + 2] = select_bits(keep, oz, nz);
+      if constexpr (WithMoments) {
+        BM[3 * k] = select_bits(keep, BM[3 * k], Mx);
+        BM[3 * k + 1] = select_bits(keep, BM[3 * k + 1], My);
+        BM[3 * k + 2] = select_bits(keep, BM[3 * k + 2], Mz);
+      }
       write_force(k, fn, nx, ny, nz, fsx, fsy, fsz);
       Dist[k] = d;
       return static_cast<std::int64_t>(!full & (fn > overlap_limit * kn * Deq[k]));
     } else {
       const double fs2 = fsx * fsx + fsy * fsy + fsz * fsz;
       const bool turned = !(dn2 < 1e-8) | !(s2 < 1e-8) | !(std::abs(twist) < 1e-4);
-      const bool bond_full = (fn < -T[k]) | (strength < 0.0) | (fs2 > strength * strength) | turned;
+      bool bond_full;
+      if constexpr (WithMoments) {
+        const double fs_rim = std::sqrt(fs2) + rim_shear;
+        const double shear_load2 = select_bits(-static_cast<std::uint64_t>(rim_shear == 0.0), fs2, fs_rim * fs_rim);
+        bond_full = (fn - rim_tension < -T[k]) | (strength < 0.0) | (shear_load2 > strength * strength) | turned | spun;
+      } else {
+        bond_full = (fn < -T[k]) | (strength < 0.0) | (fs2 > strength * strength) | turned;
+      }
       // A broken contact (Sec. 2.3): compression only, Coulomb friction without cohesion, sliding at
       // its limit. Opened (F_n <= 0) it carries nothing, and past its release distance max(D_eq,
       // reach) it becomes a separated pair; a tension-broken contact's first slip drops phi to phi_r.
@@ -179,6 +241,12 @@ bool kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, std::int
       Nrm[3 * k] = select_bits(keep, ox, nx);
       Nrm[3 * k + 1] = select_bits(keep, oy, ny);
       Nrm[3 * k + 2] = select_bits(keep, oz, nz);
+      if constexpr (WithMoments) {  // a broken contact's moment is zero, its failure's (no rolling here)
+        const std::uint64_t keep_moment = -static_cast<std::uint64_t>(full | !is_bonded);
+        BM[3 * k] = select_bits(keep_moment, BM[3 * k], Mx);
+        BM[3 * k + 1] = select_bits(keep_moment, BM[3 * k + 1], My);
+        BM[3 * k + 2] = select_bits(keep_moment, BM[3 * k + 2], Mz);
+      }
       // A bond's outputs as they always were (the selects keep their bits whatever the compiler
       // fuses), a broken contact's from its own force, a separated pair's zero.
       const double Fx = select_bits(broken_mask, bfn * nx + bfx, fn * nx + fsx);
@@ -262,8 +330,12 @@ bool contact_kernel_forces(const Particles& s, ContactList& c, std::int64_t k0, 
   const BondState* state = c.state.data();
   for (std::int64_t k = k0; k < k1; ++k)
     broken |= static_cast<unsigned>(state[k] == BondState::cohesionless) | static_cast<unsigned>(state[k] == BondState::residual);
-  return broken && settings.broken_contacts ? kernel_forces<true>(s, c, k0, k1, settings, needs_full_law)
-                : kernel_forces<false>(s, c, k0, k1, settings, needs_full_law);
+  const bool with_broken = broken && settings.broken_contacts;
+  if (settings.bond_moments)
+    return with_broken ? kernel_forces<true, true>(s, c, k0, k1, settings, needs_full_law)
+                       : kernel_forces<false, true>(s, c, k0, k1, settings, needs_full_law);
+  return with_broken ? kernel_forces<true, false>(s, c, k0, k1, settings, needs_full_law)
+                     : kernel_forces<false, false>(s, c, k0, k1, settings, needs_full_law);
 }
 
 }  // namespace dem

@@ -155,9 +155,10 @@ void Simulation::compute_contact_forces() {
   // the same path however many threads run. In a block, the fast path first (contact_kernel.hpp),
   // then the full law (contact_law.hpp) for every contact the fast path left, while the block is
   // still in cache: one parallel pass over the contacts, one fork and join.
-  const bool kernel = contact_kernel_ && !dashpots && !bond_moments_;  // the kernel has no bond moments
+  const bool kernel = contact_kernel_ && !dashpots;
   const bool moments = bond_moments_, rolling = rolling_;
   ContactKernelSettings fast;
+  fast.bond_moments = moments;
   fast.dt = dt;
   fast.overlap_limit = overlap_limit;
   fast.release_factor = new_contact_distance_factor(cp);

@@ -188,6 +188,14 @@ struct CandidateFit {
   std::vector<std::pair<double, double>> search;  // the same in the search's coordinate u
 };
 
+// The start's realizations scored in one strain reading, with that reading's own scatter (chi2 of
+// every test, the laboratory terms included; one value a realization).
+struct StrainReadingCheck {
+  std::string reading;  // platen | gauge
+  std::vector<double> chi2;
+  int segments = 0;
+};
+
 struct LoopOutcome {
   std::string dataset;
   double uncertainty_stress = 0.0, uncertainty_strain = 0.0;  // as used (stated or assumed)
@@ -196,6 +204,9 @@ struct LoopOutcome {
   double uncertainty_lateral_strain = 0.0;
   bool uncertainty_stated = true;
   std::string strain_measure;        // platen | gauge
+  // For a dataset whose strain_measure is unknown (read as platen): the start scored in both
+  // readings, platen first; empty otherwise.
+  std::vector<StrainReadingCheck> strain_reading_check;
   Realizations realizations = Realizations::strength_scaling;  // how its scatter was measured
   double E_target = 0.0;             // Pa, the laboratory E (else the lowest curve's, shown only)
   std::string E_target_source;

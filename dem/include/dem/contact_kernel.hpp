@@ -6,7 +6,10 @@
 // reduces to straight-line arithmetic: Eq. 1, Eq. 2 with the small-angle forms of the shear-vector
 // carry (the same series contact_law.hpp switches to below its thresholds), the strength checks of
 // Eqs. 4-5 as tests only, and for a broken contact the Coulomb slide at its limit (Sec. 2.3) or,
-// opened, no force. Written on plain doubles (no Eigen temporaries) and without branches, the
+// opened, no force. With the effect bond_moments a bond's bending and twisting springs are
+// advanced as advance_bond_moment does (the same small-angle carry as u_s's), and their rim loads
+// enter the strength tests (stop 39: before, every contact of such a run took the scalar full
+// law, and its laboratory tests cost 2-2.7x as much). Written on plain doubles (no Eigen temporaries) and without branches, the
 // compiler evaluates it eight contacts at a time (AVX-512) with gathers of the sphere data; blocks
 // of eight with only 8-byte values in the body keep it at eight lanes (see the loop).
 //
@@ -41,6 +44,7 @@ struct ContactKernelSettings {
   double overlap_limit = 0.0;      // (D_eq - d) / D_eq past which a contact overlaps too far
   double release_factor = 1.0;     // new_contact_distance_factor: a new contact's D_eq over R_A + R_B
   bool broken_contacts = true;     // false: broken contacts go to the full law (rolling resistance)
+  bool bond_moments = false;       // the list's bonds carry moment springs (effect bond_moments)
 };
 
 // Contacts [k0, k1) of `c`. For each: either its new shear displacement, normal, force_on_b,
