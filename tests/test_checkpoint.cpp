@@ -90,6 +90,16 @@ TEST(Checkpoint, RollingResistanceResumedAfterDamageEqualsUninterrupted) {
   resume_equals_uninterrupted(p, 30000);
 }
 
+// The bonds' moments (effect bond_moments), which the vectorised kernel advances since stop 39,
+// are state the resume restores, the kernel's path included. Killed at step 30000, past the first
+// failures (as the rolling case above, so also inside the sanitizer build's realization).
+TEST(Checkpoint, BondMomentsResumedAfterDamageEqualsUninterrupted) {
+  Parameters p = small_specimen();
+  p.effects["bond_moments.bending_stiffness_factor"] = 0.5;
+  p.effects["bond_moments.twisting_stiffness_factor"] = 0.5;
+  resume_equals_uninterrupted(p, 30000);
+}
+
 TEST(Checkpoint, IncrementalLoadingResumeEqualsUninterrupted) {
   Parameters p = small_specimen();
   p.test.loading = LoadingMode::incremental;
