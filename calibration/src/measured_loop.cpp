@@ -451,19 +451,18 @@ private:
   // nothing); the start's realizations are then scored in both readings, each with its own
   // scatter, so the report says which one the curves favour. No decision reads it: a reading is
   // the dataset's to state (strain_measure), not the fit's to choose.
+  // The platens' reading is the loop's own: measure_scatter has just scored the realizations in it.
   void check_strain_reading() {
-    for (const bool gauge : {false, true}) {
-      const Noise noise = scatter_of(realizations_, gauge);
-      StrainReadingCheck c;
-      c.reading = gauge ? "gauge" : "platen";
-      for (LoopRun r : realizations_) {
-        score(r, noise, gauge);
-        c.chi2.push_back(r.all.value);
-        c.segments = r.all.segments;
-      }
-      say_chi2("strain reading check, " + c.reading, c.chi2, c.segments);
-      o_.strain_reading_check.push_back(std::move(c));
+    o_.strain_reading_check.push_back({"platen", o_.base_realization_chi2, realizations_.front().all.segments});
+    const Noise noise = scatter_of(realizations_, true);
+    StrainReadingCheck gauge{"gauge", {}, 0};
+    for (LoopRun r : realizations_) {
+      score(r, noise, true);
+      gauge.chi2.push_back(r.all.value);
+      gauge.segments = r.all.segments;
     }
+    say_chi2("strain reading check, gauge (platen: the line above)", gauge.chi2, gauge.segments);
+    o_.strain_reading_check.push_back(std::move(gauge));
   }
 
   // The slope of test k's computed curve over the measured curve's linear segment (the stress range
