@@ -87,6 +87,34 @@ TEST(MeasuredLoopSlow, ALoadCellOffsetStaysUnexplained) {
   EXPECT_TRUE(r.effect.empty());
 }
 
+// A rock whose contacts are stiffer in shear than the base's (K_s/K_n 0.3 against the paper's
+// 0.085; the Stage II finding on LdB, verification/results/stage2_study.md), with no effect: the
+// start misfits it beyond its 95% point, and the base fit with fit_ks_kn (E_c and the strengths
+// re-fitted at each value) must recover 0.3 within two of the sd it states, that sd informative
+// (below half the value), and leave a residual the loop adds nothing to.
+TEST(MeasuredLoop, FitsAStiffnessRatioTheStartMisses) {
+  Blind b;
+  b.settings.fit_ks_kn = true;
+  const double planted = 0.3;
+  Blind truth = b;
+  truth.settings.base.contact.ks_kn = planted;
+  const LoopOutcome o = b.loop(truth.make("", 0.0), "ks_kn");
+  const StiffnessRatioFit& f = o.stiffness_ratio;
+  std::cout << "K_s/K_n " << f.value << " +- " << f.sigma << " (" << f.interval.lo << " to " << f.interval.hi << "), chi2 "
+            << f.chi2_value << " against " << f.chi2_start << " at " << f.start << "; tried";
+  for (const auto& [v, chi2] : f.path) std::cout << " " << v << ": " << chi2;
+  std::cout << "; verdict " << o.verdict << ", chi2 " << o.base.all.value << " (95% point " << o.chi2_95 << ")" << std::endl;
+  ASSERT_TRUE(f.searched);
+  EXPECT_EQ(f.start, b.settings.base.contact.ks_kn);
+  EXPECT_GT(f.chi2_start, chi_square_95(o.base.all.segments));
+  EXPECT_LT(f.chi2_value, f.chi2_start);
+  ASSERT_TRUE(std::isfinite(f.sigma)) << f.value;
+  EXPECT_LE(std::abs(f.value - planted), 2.0 * f.sigma) << f.value << " +- " << f.sigma;
+  EXPECT_LT(f.sigma, 0.5 * f.value);
+  EXPECT_EQ(o.fitted.contact.ks_kn, f.value);
+  EXPECT_EQ(o.verdict, "nothing_added") << o.base.all.value << " against " << o.chi2_95;
+}
+
 // No effect: the residual is the noise and the model's own scatter, and nothing is added. Then the
 // loop is cut back to its first two model runs and resumed: the same outcome, those two read back.
 // The dataset, made in the platens' reading, says it does not know its strain measure: the loop

@@ -6,7 +6,7 @@
 // follow (e.g. --set contact.ks_kn=0.3 re-runs the suite at another stiffness ratio).
 // Groups: verify::case_groups() (suite.hpp), also listed by --help.
 //   verify --suite measured --data DATASET --out DIR [--quick] [--resume] [--jobs J] [--input YAML]
-//          [--set key=value]...
+//          [--fit-ks-kn] [--set key=value]...
 // runs the measured-data loop (calibration/measured_loop.hpp) on a dataset (data/README.md): fit,
 // residual, trace, add, from the input's parameters (--input, e.g. examples/ldb_calibrated.yaml;
 // default: the paper's); every model run goes to DIR/history.jsonl as it finishes (--resume
@@ -36,12 +36,14 @@
 namespace {
 
 int run_measured(const std::string& data_dir, const std::string& out, bool quick, bool resume, int jobs,
-                 const std::vector<std::string>& overrides, const std::string& input_file, const std::string& realizations) {
+                 const std::vector<std::string>& overrides, const std::string& input_file, const std::string& realizations,
+                 bool fit_ks_kn) {
   namespace fs = std::filesystem;
   if (data_dir.empty()) throw dem::InputError("--suite measured needs --data DATASET");
   const calibration::Dataset data = calibration::read_dataset(data_dir);
   calibration::LoopSettings s = calibration::loop_settings(quick, overrides, calibration::jobs_or_cores(jobs), input_file);
   s.realizations = calibration::parse_realizations(realizations);
+  s.fit_ks_kn = fit_ks_kn;
   const dem::Particles packing = dem::make_specimen(s.base);
   fs::create_directories(out);
   calibration::History history(fs::path(out) / "history.jsonl",
@@ -75,7 +77,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"elastic", "measured"}));
   const std::string default_realizations = calibration::realizations_name(calibration::LoopSettings{}.realizations);
   std::string data_dir, input_file, realizations = default_realizations;
-  bool resume = false;
+  bool resume = false, fit_ks_kn = false;
   int jobs = 0;
   app.add_option("--data", data_dir, "measured: the dataset directory (data/<name>) or its dataset.yaml");
   app.add_option("--input", input_file, "measured: a rockdem input (YAML) the base model starts from, e.g. "
@@ -86,6 +88,9 @@ int main(int argc, char** argv) {
                  "measured: how the model's own scatter is sampled: strength-scaling (every bond's strengths x 1.001, "
                  "0.999, 1.002; replays the early failures) or bond-order (per-bond factors of CV 0.01; reorders them)")
       ->capture_default_str();
+  app.add_flag("--fit-ks-kn", fit_ks_kn,
+               "measured: fit K_s/K_n in the base fit too (a search on ln K_s/K_n over [0.02, 1], E_c and the bond "
+               "strengths re-fitted at each value; default: the input's)");
   app.add_option("--jobs", jobs, "measured: tests at once (default: the number of cores)")->check(CLI::Range(1, 1024));
   app.add_flag("--quick", quick, "lower fidelity: 2 seeds, a cross instead of the full Liao grid, no size study (CI)");
   app.add_option("--set", overrides, "override an input key: section.key=value (repeatable)");
@@ -94,9 +99,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "threads (default: all cores)")->check(CLI::Range(1, 1024));
   CLI11_PARSE(app, argc, argv);
   try {
-    if (suite_name == "measured") return run_measured(data_dir, out, quick, resume, jobs, overrides, input_file, realizations);
-    if (!data_dir.empty() || resume || !input_file.empty() || realizations != default_realizations)
-      throw dem::InputError("--data, --input, --resume and --realizations belong to --suite measured (the elastic suite's references "
+    if (suite_name == "measured") return run_measured(data_dir, out, quick, resume, jobs, overrides, input_file, realizations, fit_ks_kn);
+    if (!data_dir.empty() || resume || !input_file.empty() || realizations != default_realizations || fit_ks_kn)
+      throw dem::InputError("--data, --input, --resume, --realizations and --fit-ks-kn belong to --suite measured (the elastic suite's references "
                             "follow --set)");
     verify::Context ctx;
     ctx.p = dem::read_parameters("", overrides);

@@ -142,7 +142,19 @@ json to_json(const LoopOutcome& o) {
           {"fit", {{"E_target_GPa", o.E_target * 1e-9}, {"E_target_source", o.E_target_source},
                    {"E_c_GPa", o.fitted.contact.E_c * 1e-9}, {"c_MPa", o.fitted.contact.cohesion * 1e-6},
                    {"T_MPa", o.fitted.contact.tensile_strength * 1e-6},
-                   {"phi_deg", o.fitted.contact.friction_angle * 180.0 / M_PI}, {"ks_kn", o.fitted.contact.ks_kn}}},
+                   {"phi_deg", o.fitted.contact.friction_angle * 180.0 / M_PI}, {"ks_kn", o.fitted.contact.ks_kn},
+                   {"ks_kn_search", [&] {
+                      const StiffnessRatioFit& f = o.stiffness_ratio;
+                      if (!f.searched) return json();
+                      json path = json::array();
+                      for (const auto& [v, chi2] : f.path) path.push_back({{"ks_kn", v}, {"chi2", chi2}});
+                      return json{{"start", f.start}, {"value", f.value}, {"sigma", or_null(f.sigma)},
+                                  {"interval", {or_null(f.interval.lo), or_null(f.interval.hi)}},
+                                  {"interval_open", {f.interval.lo_open, f.interval.hi_open}},
+                                  {"chi2_start", f.chi2_start}, {"chi2_value", f.chi2_value},
+                                  {"chi2_scatter_sd", or_null(f.chi2_scatter_sd)}, {"E_c_scale", f.E_scale},
+                                  {"strength_scale", f.strength_scale}, {"path", path}};
+                    }()}}},
           {"model_scatter", {{"realizations", realizations_name(o.realizations)},
                              {"peak_sd_MPa", [&] {
                                 json a = json::array();
@@ -209,8 +221,20 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
   md << "## 1. Fit of the base model\n\nE target " << f4(o.E_target * 1e-9) << " GPa (" << o.E_target_source << "): E_c "
      << f4(o.fitted.contact.E_c * 1e-9) << " GPa; bond strengths c " << f4(o.fitted.contact.cohesion * 1e-6) << " MPa, T "
      << f4(o.fitted.contact.tensile_strength * 1e-6) << " MPa (scaled together to the peaks); phi "
-     << f4(o.fitted.contact.friction_angle * 180.0 / M_PI) << " deg and K_s/K_n " << f4(o.fitted.contact.ks_kn)
-     << " as the input's.\n\nThe model's own scatter at the fitted base (four realizations "
+     << f4(o.fitted.contact.friction_angle * 180.0 / M_PI) << " deg as the input's and K_s/K_n " << f4(o.fitted.contact.ks_kn)
+     << (o.stiffness_ratio.searched ? " searched (below)" : " as the input's") << ".\n\n";
+  if (const StiffnessRatioFit& f = o.stiffness_ratio; f.searched) {
+    md << "K_s/K_n searched in ln over [" << f4(stiffness_ratio_lo) << ", " << f4(stiffness_ratio_hi)
+       << "] on every test's chi2, the scales re-fitted at each value: " << f4(f.value) << " +- " << f4(f.sigma)
+       << " (values chi2 does not tell from it: " << f4(f.interval.lo) << (f.interval.lo_open ? " (open)" : "") << " to "
+       << f4(f.interval.hi) << (f.interval.hi_open ? " (open)" : "") << "), chi2 " << f4(f.chi2_value) << " against "
+       << f4(f.chi2_start) << " at the start's " << f4(f.start) << " (chi2's sd between the start's realizations "
+       << f4(f.chi2_scatter_sd) << "); E_c x" << f4(f.E_scale) << " and strengths x" << f4(f.strength_scale)
+       << " there. Tried (K_s/K_n: chi2):";
+    for (const auto& [v, chi2] : f.path) md << " " << f4(v) << ": " << f4(chi2) << ";";
+    md << "\n\n";
+  }
+  md << "The model's own scatter at the fitted base (four realizations "
      << (o.realizations == Realizations::bond_order
              ? "under per-bond strength factors of CV " + f4(bond_order_cv) + ", which reorder the early failures"
              : "under bond-strength changes of 0.1-0.2%, which replay the early failures")

@@ -69,6 +69,7 @@ json LoopSettings::as_json(const Dataset& d, const std::string& packing) const {
           {"engine_revision", dem::engine_revision_of(base)}};
   // (A history of the default realizations has no such key: those written before it existed resume.)
   if (realizations != Realizations::strength_scaling) j["realizations"] = realizations_name(realizations);
+  if (fit_ks_kn) j["fit_ks_kn"] = true;  // (likewise)
   return j;
 }
 
@@ -256,9 +257,11 @@ public:
 private:
   // Planned runs for the ETA: fit up to 9 (start, scatter, two rescales, scatter at the fitted
   // base), trace up to two per candidate, add ~2 per fit evaluation and per the parabola's value,
-  // the base at its scales and three realizations at the fitted value.
+  // the base at its scales and three realizations at the fitted value; with fit_ks_kn, ~2 per
+  // value of its search and three realizations at the value.
   int planned() const {
-    return 9 + 2 * static_cast<int>(effect_candidates().size()) + s_.candidates_to_fit * ((s_.fit_evaluations + 1) * 2 + 4);
+    return 9 + (s_.fit_ks_kn ? (s_.fit_evaluations + 1) * 2 + 3 : 0) + 2 * static_cast<int>(effect_candidates().size()) +
+           s_.candidates_to_fit * ((s_.fit_evaluations + 1) * 2 + 4);
   }
 
   LoopRun run(const std::string& stage, const std::string& label, const dem::Parameters& p) {
@@ -556,9 +559,58 @@ private:
       from = {&r};
     }
     if (moved) measure_scatter(p, r);  // the scatter, and the null runs, at the fitted base
+    if (s_.fit_ks_kn) fit_stiffness_ratio(p, r);
     o_.fitted = p;
     o_.base = r;
     specimen_E_ = compliance_reference_E(packing_, p, 1);
+  }
+
+  // Step 1's K_s/K_n (fit_ks_kn): the add step's search on u = ln(K_s/K_n) over every test's chi2
+  // (what the scales were fitted on; with the laboratory nu's term, the one term no scale moves),
+  // from p (the run r), each value's scales re-fitted by up to two rescales and warm-started from
+  // its neighbours': E follows E_c and K_s/K_n together (Eq. 7). Moves p and r to the value
+  // chosen, and measures the scatter there when it is not the start.
+  void fit_stiffness_ratio(dem::Parameters& p, LoopRun& r) {
+    StiffnessRatioFit& f = o_.stiffness_ratio;
+    f.searched = true;
+    f.start = p.contact.ks_kn;
+    f.chi2_start = r.all.value;
+    const SampleMoments m = sample_moments(o_.base_realization_chi2);
+    f.chi2_scatter_sd = std::sqrt(m.variance);
+    const dem::Parameters from = p;
+    auto at_ratio = [&](double ratio, const Scales& k) {
+      dem::Parameters q = scaled_strength(from, k.strength);
+      q.contact.E_c *= k.E;
+      q.contact.ks_kn = ratio;
+      return q;
+    };
+    std::vector<Tried> tried{{std::log(f.start), r.all.value, Scales{}, r}};
+    const Tried& best = tried[search(
+        tried, NAN, std::log(stiffness_ratio_lo), std::log(stiffness_ratio_hi), f.chi2_scatter_sd, s_.fit_evaluations,
+        [&](double u, Scales& k) {
+          const double ratio = std::exp(u);
+          return rescaled("fit", "K_s/K_n " + label_number(ratio), k, 2, [&](const Scales& s) { return at_ratio(ratio, s); });
+        },
+        [](const LoopRun& x) { return x.all.value; })];
+    std::vector<std::pair<double, double>> search_points;
+    for (const Tried& t : tried) {
+      f.path.emplace_back(std::exp(t.u), t.chi2);
+      search_points.emplace_back(t.u, t.chi2);
+    }
+    std::sort(f.path.begin(), f.path.end());
+    f.value = std::exp(best.u);
+    f.chi2_value = best.chi2;
+    f.E_scale = best.scale.E;
+    f.strength_scale = best.scale.strength;
+    const double s0 = std::isfinite(f.chi2_scatter_sd) ? f.chi2_scatter_sd : 0.0;
+    f.sigma = f.value * searched_value_sd(search_points, best.u, best.chi2, s0);  // an sd in ln(K_s/K_n), near the value
+    f.interval = searched_value_interval(search_points, best.u, best.chi2, s0);
+    f.interval.lo = std::exp(f.interval.lo);
+    f.interval.hi = std::exp(f.interval.hi);
+    if (best.u == tried.front().u) return;
+    p = at_ratio(f.value, best.scale);
+    r = best.run;
+    measure_scatter(p, r);
   }
 
   // The signature of a run against the base: per segment, what it changes over the segment's sd.
@@ -603,24 +655,31 @@ private:
     return q;
   }
 
-  // One value of a candidate, the base re-fitted where the effect interacts with it: an effect
-  // that softens the specimen or weakens it (microcracks, heterogeneous bonds) is compensated by
-  // E_c and the strengths in a fit of the base, so its signature is what remains after the scales
-  // are re-fitted. Up to `rescales` rescales by the base fit's rule (each when the moduli or the
-  // peaks ask for more than their scatter), each kept only if it lowers chi2.
-  LoopRun at_value(const std::string& stage, const EffectCandidate& c, double v, Scales& k, int rescales) {
-    const std::string what = c.effect + " " + c.parameter + " " + label_number(v);
-    LoopRun r = run(stage, what + scales_label(k), with_effect(scaled(k), c, v, specimen_E_));
+  // The run of make(k), re-fitted by up to `rescales` rescales of the scales k by the base fit's
+  // rule (each when the moduli or the peaks ask for more than their scatter), each kept only if it
+  // lowers chi2; k is the start in, the scales kept out.
+  LoopRun rescaled(const std::string& stage, const std::string& what, Scales& k, int rescales,
+                   const std::function<dem::Parameters(const Scales&)>& make) {
+    LoopRun r = run(stage, what + scales_label(k), make(k));
     for (int i = 0; i < rescales; ++i) {
       const auto [fe, fc] = rescale_factors({&r});
       if (fe == 1.0 && fc == 1.0) break;
       const Scales next{k.E * fe, k.strength * fc};
-      LoopRun t = run(stage, what + scales_label(next), with_effect(scaled(next), c, v, specimen_E_));
+      LoopRun t = run(stage, what + scales_label(next), make(next));
       if (!(t.all.value < r.all.value)) break;
       k = next;
       r = std::move(t);
     }
     return r;
+  }
+
+  // One value of a candidate, the base re-fitted where the effect interacts with it: an effect
+  // that softens the specimen or weakens it (microcracks, heterogeneous bonds) is compensated by
+  // E_c and the strengths in a fit of the base, so its signature is what remains after the scales
+  // are re-fitted.
+  LoopRun at_value(const std::string& stage, const EffectCandidate& c, double v, Scales& k, int rescales) {
+    return rescaled(stage, c.effect + " " + c.parameter + " " + label_number(v), k, rescales,
+                    [&](const Scales& s) { return with_effect(scaled(s), c, v, specimen_E_); });
   }
 
   static std::string scales_label(const Scales& k) {
@@ -630,21 +689,24 @@ private:
     return l;
   }
 
-  CandidateFit fit_candidate(const CandidateScore& sc) {
-    const EffectCandidate& c = effect_candidate(sc.effect);
+  // A value a 1-D search tried: its coordinate u, the chi2 it minimises, the scales re-fitted there.
+  struct Tried {
+    double u, chi2;
+    Scales scale;
+    LoopRun run;
+  };
+
+  // The add step's search (and the base fit's on K_s/K_n) on u in [ulo, uhi], from the values in
+  // `tried`: u_start first (NaN: none), then `evaluations` values by next_search_values with its
+  // wall at twice chi2's scatter `chi2_sd`, then, once that scatter reaches Delta chi2's unit, the
+  // vertex of parabola_minimum. at(u, k) runs u with the scales k (a warm start in, re-fitted
+  // out); chi2_of reads what is minimised. Returns the index in `tried` of the value chosen: the
+  // vertex's run, else the least chi2.
+  std::size_t search(std::vector<Tried>& tried, double u_start, double ulo, double uhi, double chi2_sd, int evaluations,
+                     const std::function<LoopRun(double, Scales&)>& at, const std::function<double(const LoopRun&)>& chi2_of) {
     // Values closer than min_step to one tried are not tried: the chi2 of a chaotic specimen is
     // noisy (the base's realizations differ by several units), so near values tell nothing apart.
-    const double ulo = c.to_u(c.lo), uhi = c.to_u(c.hi), min_step = 0.05 * (uhi - ulo);
-    struct Tried {
-      double u, chi2;
-      Scales scale;
-      LoopRun run;
-    };
-    std::vector<Tried> tried;
-    if (!c.log_scale) tried.push_back({ulo, o_.base.fit.value, Scales{}, o_.base});  // the effect off is the base
-    // The trace's run at the probe is a value tried too.
-    for (const auto& [effect, tr] : trace_runs_)
-      if (effect == c.effect) tried.push_back({c.to_u(c.probe), tr.second.fit.value, tr.first, tr.second});
+    const double min_step = 0.05 * (uhi - ulo);
     // The scales at a new value start from those tried on either side, ln(scale) linear in u
     // between them (the nearest one's beyond them): the compensation of an effect by E_c and the
     // strengths grows with the effect.
@@ -664,27 +726,25 @@ private:
       for (const Tried& t : tried)
         if (std::abs(t.u - u) < 0.5 * min_step) return false;
       Scales scale = warm_start(u);
-      LoopRun r = at_value("add", c, c.from_u(u), scale, 2);
-      tried.push_back({u, r.fit.value, scale, std::move(r)});
+      LoopRun r = at(u, scale);
+      const double chi2 = chi2_of(r);
+      tried.push_back({u, chi2, scale, std::move(r)});
       return true;
     };
-    // The search's wall height: twice chi2's scatter between the base's realizations.
-    const double chi2_sd = chi2_scatter(realizations_, noise_).sd;
     const double wall = std::isfinite(chi2_sd) ? 2.0 * chi2_sd : 0.0;
-    // First value: where the trace's projection puts it (amplitude a of the probe's signature,
-    // linear in the parameter for a first guess); then next_search_values.
-    const double a = std::max(sc.projection.amplitude, 0.05);
-    const double u_probe = c.to_u(c.probe), u_start = c.log_scale ? u_probe + std::log(a) : ulo + a * (u_probe - ulo);
-    try_u(u_start);
     auto search_points = [&] {
       std::vector<std::pair<double, double>> points;
       for (const Tried& t : tried) points.emplace_back(t.u, t.chi2);
       return points;
     };
-    for (int k = 1; k < s_.fit_evaluations; ++k) {
-      const std::vector<double> next = next_search_values(search_points(), ulo, uhi, min_step, wall);
+    int left = evaluations;
+    if (std::isfinite(u_start)) {
+      try_u(u_start);
+      --left;
+    }
+    for (; left > 0; --left) {
       bool done = false;
-      for (double u : next)
+      for (double u : next_search_values(search_points(), ulo, uhi, min_step, wall))
         if (try_u(u)) {
           done = true;
           break;
@@ -699,13 +759,33 @@ private:
       try_u(*v);
       best = std::min_element(tried.begin(), tried.end(), [&](const Tried& x, const Tried& y) { return std::abs(x.u - *v) < std::abs(y.u - *v); });
     }
+    return static_cast<std::size_t>(best - tried.begin());
+  }
+
+  CandidateFit fit_candidate(const CandidateScore& sc) {
+    const EffectCandidate& c = effect_candidate(sc.effect);
+    const double ulo = c.to_u(c.lo), uhi = c.to_u(c.hi);
+    std::vector<Tried> tried;
+    if (!c.log_scale) tried.push_back({ulo, o_.base.fit.value, Scales{}, o_.base});  // the effect off is the base
+    // The trace's run at the probe is a value tried too.
+    for (const auto& [effect, tr] : trace_runs_)
+      if (effect == c.effect) tried.push_back({c.to_u(c.probe), tr.second.fit.value, tr.first, tr.second});
+    // The search's wall height: twice chi2's scatter between the base's realizations.
+    const double chi2_sd = chi2_scatter(realizations_, noise_).sd;
+    // First value: where the trace's projection puts it (amplitude a of the probe's signature,
+    // linear in the parameter for a first guess); then next_search_values.
+    const double a = std::max(sc.projection.amplitude, 0.05);
+    const double u_probe = c.to_u(c.probe), u_start = c.log_scale ? u_probe + std::log(a) : ulo + a * (u_probe - ulo);
+    const Tried& best = tried[search(
+        tried, u_start, ulo, uhi, chi2_sd, s_.fit_evaluations,
+        [&](double u, Scales& k) { return at_value("add", c, c.from_u(u), k, 2); }, [](const LoopRun& r) { return r.fit.value; })];
     CandidateFit f;
     f.effect = c.effect;
     f.parameter = c.parameter;
-    f.value = c.from_u(best->u);
-    f.strength_scale = best->scale.strength;
-    f.E_scale = best->scale.E;
-    f.run = best->run;
+    f.value = c.from_u(best.u);
+    f.strength_scale = best.scale.strength;
+    f.E_scale = best.scale.E;
+    f.run = best.run;
     for (const Tried& t : tried) {
       f.path.emplace_back(c.from_u(t.u), t.chi2);
       f.search.emplace_back(t.u, t.chi2);

@@ -10,7 +10,8 @@
 //    segment against the computed curve's, each weighted by its variance
 //    (calibration/modulus_evidence.hpp); the bond strengths c and T together by the mean ratio of
 //    measured to computed peaks (a bond fails at a force, Eqs. 4-5: scaling both strengths scales
-//    the peak). phi and K_s/K_n stay the input's: their misfit is part of the residual. At most
+//    the peak). phi stays the input's, and K_s/K_n unless asked (fit_ks_kn): their misfit is part of
+//    the residual. At most
 //    two rescales, each by at most 2x and kept only if it lowers chi2 (the moduli and the peaks
 //    scatter between realizations: the first step reads the mean of the four below).
 //    Before the fit, the model's own scatter at the start: three more realizations under changes
@@ -20,6 +21,11 @@
 //    point's variance, and the fit moves a scale only when the mismatch exceeds it. When the fit
 //    moved the scales, three more realizations at the fitted base measure the scatter there.
 //    The laboratory E is one more term of chi2: ln(E_lab / gauge E) over the two specimens' scatter.
+//    With fit_ks_kn, then K_s/K_n (Eqs. 7-8: it sets nu and, with E_c, E; the paper fixes it by nu
+//    alone, Sec. 4.1): the add step's 1-D search on ln(K_s/K_n) over every test's chi2, the lab nu's
+//    term among them, the scales re-fitted at each value by up to two steps of the rule above, and
+//    the scatter measured again at the value chosen. (LdB, stop 40: the paper's 0.085 halves E from
+//    p = 0 to 30 MPa where the rock keeps it, verification/results/stage2_study.md.)
 // 2. Residual: calibration/curve_residual.hpp, per test and segment, against the stated
 //    uncertainty and the model's scatter; significant when chi2 lies above its 95% point for that
 //    many segments.
@@ -95,6 +101,9 @@ struct LoopSettings {
   // (in rank order: the simplest sufficient explanation; --quick), instead of fitting all
   // candidates_to_fit and keeping the lowest BIC.
   bool stop_at_first_sufficient = false;
+  // Fit K_s/K_n too (verify --fit-ks-kn): after the two scales, a search on ln(K_s/K_n) over
+  // stiffness_ratio_range with the scales re-fitted at each value (fit_stiffness_ratio below).
+  bool fit_ks_kn = false;
   nlohmann::json extra;              // what else the runs depend on (overrides, quick)
   nlohmann::json as_json(const Dataset& d, const std::string& packing) const;
 };
@@ -146,6 +155,25 @@ struct ProfileInterval {
   double lo = NAN, hi = NAN;
   bool lo_open = false, hi_open = false;
   double half_width() const { return 0.5 * (hi - lo); }
+};
+
+// The range of the base fit's K_s/K_n search, a bound of the contact law, not of a rock: above 1 a
+// contact would be stiffer in shear than in compression (elastic spheres in Mindlin's solution have
+// 2(1 - nu)/(2 - nu), 0.8-0.9 for minerals); below 0.02 a contact carries practically no shear, and
+// Eq. 8 (the paper's fit of nu) flattens at 0.34-0.37.
+inline constexpr double stiffness_ratio_lo = 0.02, stiffness_ratio_hi = 1.0;
+
+// The base fit's K_s/K_n (LoopSettings::fit_ks_kn): the values tried with their chi2 (every test,
+// as the scales are fitted), the one chosen, its sd and the values chi2 does not tell from it (as a
+// candidate's: searched_value_sd with chi2's scatter between the start's realizations), and the
+// scales re-fitted there relative to those before the search.
+struct StiffnessRatioFit {
+  bool searched = false;
+  double start = NAN, value = NAN, sigma = NAN;
+  ProfileInterval interval;
+  double chi2_start = NAN, chi2_value = NAN, chi2_scatter_sd = NAN;
+  double E_scale = 1.0, strength_scale = 1.0;
+  std::vector<std::pair<double, double>> path;  // (K_s/K_n, chi2 over every test), by K_s/K_n
 };
 
 struct CandidateScore {
@@ -211,6 +239,7 @@ struct LoopOutcome {
   double E_target = 0.0;             // Pa, the laboratory E (else the lowest curve's, shown only)
   std::string E_target_source;
   dem::Parameters fitted;            // the base after step 1
+  StiffnessRatioFit stiffness_ratio; // step 1's K_s/K_n search (searched: false unless asked)
   // The model's own scatter at the fitted base (four realizations there, pooled over tests:
   // calibration/model_scatter.hpp): one realization's sd relative to the deviator per segment
   // (toe, linear, pre_peak, peak), the sd of each test's peak (Pa) and of E (relative). Twice its
