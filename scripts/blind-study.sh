@@ -12,6 +12,8 @@
 # 2.8 until stop 28 (the ratio was read against the quick specimen's seating modulus, 14.7 against
 # 82.8 GPa) and is a weak compliance now. Case 15 plants crack_closure (microcracks whose gaps close
 # over the first 1e-3 of strain, stop 32) at 0.3, beside case03's microcracks 0.3 (gaps 1e-4).
+# Case 16 makes the data at K_s/K_n 0.3 against the loop's 0.085 (stop 41): a base parameter mis-set,
+# outside the catalogue (BLIND_LOOP_FLAGS=--fit-ks-kn lets the loop fit it).
 # ~6 min a case on 2 cores (the 300-sphere specimen). BLIND_LOOP_FLAGS, when set, is passed to the
 # loop (e.g. BLIND_LOOP_FLAGS="--realizations bond-order").
 set -euo pipefail
@@ -36,6 +38,7 @@ cases=(
   "bond_moments|--effect bond_moments=1.2"
   "machine_compliance|--effect machine_compliance=1.5"
   "crack_closure|--effect crack_closure=0.3"
+  "ks_kn_mis_set|--set contact.ks_kn=0.3"
 )
 echo "| case | planted | verdict | effect found | value | sd | error before -> after (%) | floor before, after (%) | largest cut (before / floor) | wall (s) |" > "$out/summary.md"
 echo "|---|---|---|---|---|---|---|---|---|---|" >> "$out/summary.md"

@@ -142,7 +142,9 @@ set_tests_properties(cli_verify_measured_unknown_realizations PROPERTIES PASS_RE
                      "^verify: --realizations 'shuffled': give strength-scaling or bond-order\n$")
 add_test(NAME cli_verify_elastic_refuses_input COMMAND ${verify_exe} --suite elastic --input ${PROJECT_SOURCE_DIR}/examples/ldb_calibrated.yaml
          --out ${CMAKE_CURRENT_BINARY_DIR}/ve_bad)
-set_tests_properties(cli_verify_elastic_refuses_input PROPERTIES PASS_REGULAR_EXPRESSION "^verify: --data, --input, --resume and --realizations belong to --suite measured")
+set_tests_properties(cli_verify_elastic_refuses_input PROPERTIES PASS_REGULAR_EXPRESSION "^verify: --data, --input, --resume, --realizations and --fit-ks-kn belong to --suite measured")
+add_test(NAME cli_verify_elastic_refuses_fit_ks_kn COMMAND ${verify_exe} --suite elastic --fit-ks-kn --out ${CMAKE_CURRENT_BINARY_DIR}/ve_bad)
+set_tests_properties(cli_verify_elastic_refuses_fit_ks_kn PROPERTIES PASS_REGULAR_EXPRESSION "^verify: --data, --input, --resume, --realizations and --fit-ks-kn belong to --suite measured")
 add_test(NAME cli_calibrate_replicates_with_noise_packings COMMAND ${calibrate_exe} --target ${PROJECT_SOURCE_DIR}/data/ldb_granite_martin1997
          --replicates 2 --noise-packings 3 --out ${CMAKE_CURRENT_BINARY_DIR}/calibrate_replicates_bad)
 set_tests_properties(cli_calibrate_replicates_with_noise_packings PROPERTIES PASS_REGULAR_EXPRESSION

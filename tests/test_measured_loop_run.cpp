@@ -111,6 +111,12 @@ TEST(MeasuredLoop, FitsAStiffnessRatioTheStartMisses) {
   ASSERT_TRUE(std::isfinite(f.sigma)) << f.value;
   EXPECT_LE(std::abs(f.value - planted), 2.0 * f.sigma) << f.value << " +- " << f.sigma;
   EXPECT_LT(f.sigma, 0.5 * f.value);
+  // The values chi2 does not tell from the chosen one are bounded on both sides: with the search's
+  // K_s/K_n not reaching the model (broken on purpose, stop 41) chi2 was flat from 0.6 to the bound
+  // 1, and 0.775 +- 0.261 passed the 2-sd test, its interval 0.548 to 1 open at the bound. (Measured
+  // at stop 41: 0.226 +- 0.049, interval 0.209 to 0.290, so the planted 0.3 lies 1.5 sd off and
+  // just outside that interval, which is a 1-sd span; chi2 19.8 against 126.6 at the start.)
+  EXPECT_FALSE(f.interval.lo_open || f.interval.hi_open);
   EXPECT_EQ(o.fitted.contact.ks_kn, f.value);
   EXPECT_EQ(o.verdict, "nothing_added") << o.base.all.value << " against " << o.chi2_95;
 }
