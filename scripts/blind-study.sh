@@ -40,7 +40,7 @@ cases=(
   "crack_closure|--effect crack_closure=0.3"
   "ks_kn_mis_set|--set contact.ks_kn=0.3"
 )
-echo "| case | planted | verdict | effect found | value | sd | error before -> after (%) | floor before, after (%) | largest cut (before / floor) | wall (s) |" > "$out/summary.md"
+echo "| case | planted | verdict | effect found | value | sd | error before -> after (%) | floor before, after (%) | largest cut (before / floor) | wall (s, summed over the runs) |" > "$out/summary.md"
 echo "|---|---|---|---|---|---|---|---|---|---|" >> "$out/summary.md"
 n=0
 for c in "${cases[@]}"; do
@@ -72,7 +72,7 @@ err = "%.3g" % r["error_before_rms_percent"] + (" -> %.3g" % after if after is n
 fb, fa = r["error_floor_before_rms_percent"], r["error_floor_after_rms_percent"]
 floor = "%.3g" % fb + (", %.3g" % fa if fa is not None else "")
 bound = "%.2g" % (r["error_before_rms_percent"] / fb)
-print(f"| {sys.argv[2]} | {sys.argv[3]} | {r['verdict']} | {r['effect'] or '-'} | {val} | {sd} | {err} | {floor} | {bound} | {r['wall_s']:.0f} |")
+print(f"| {sys.argv[2]} | {sys.argv[3]} | {r['verdict']} | {r['effect'] or '-'} | {val} | {sd} | {err} | {floor} | {bound} | {r.get('run_wall_s', r['wall_s']):.0f} |")
 PY
   tail -1 "$out/summary.md"
 done

@@ -612,36 +612,69 @@ TEST(SearchedValueSd, CoversAValueOnAFlatProfileWhereTheCurvatureDoesNot) {
 // whose held-out tests are worse than the null's best; one that beats both is, and is within the
 // noise only below chi2's 95% point (21.03 for 12 segments).
 TEST(JudgeCandidate, BeatsTheBestOfTheNullRunsNotTheBaseRun) {
+  // 12 terms: 8 of the fit tests', 4 of the held-out tests' (every value exact in binary).
   auto run = [](double all, double held) {
     LoopRun r;
-    r.all = {all, 12};
-    r.held_out = {held, 4};
+    for (int i = 0; i < 8; ++i) r.terms.push_back((all - held) / 8.0), r.term_held_out.push_back(false);
+    for (int i = 0; i < 4; ++i) r.terms.push_back(held / 4.0), r.term_held_out.push_back(true);
+    r.all = chi_square_of(r, Chi2Tests::all);
+    r.fit = chi_square_of(r, Chi2Tests::fit);
+    r.held_out = chi_square_of(r, Chi2Tests::held_out);
     return r;
   };
   const std::vector<LoopRun> null{run(30.0, 10.0), run(22.0, 9.0), run(25.0, 6.0)};
   CandidateFit f;
   f.run = run(20.0, 5.0);  // 20 + 2.48 > 22
-  judge_candidate(f, null, 12, true);
+  judge_candidate(f, null, true);
   EXPECT_DOUBLE_EQ(f.null_chi2, 22.0);
   EXPECT_DOUBLE_EQ(f.null_held_out_chi2, 6.0);
   EXPECT_NEAR(f.delta_bic, 20.0 + std::log(12.0) - 22.0, 1e-12);
   EXPECT_FALSE(f.accepted);
   EXPECT_TRUE(f.within_noise);
   f.run = run(15.0, 6.5);  // beats the chi2, not the held-out tests
-  judge_candidate(f, null, 12, true);
+  judge_candidate(f, null, true);
   EXPECT_FALSE(f.held_out_better);
   EXPECT_FALSE(f.accepted);
-  judge_candidate(f, null, 12, false);  // no held-out tests: nothing to worsen
+  judge_candidate(f, null, false);  // no held-out tests: nothing to worsen
   EXPECT_TRUE(f.accepted);
   f.run = run(19.0, 5.0);
-  judge_candidate(f, null, 12, true);
+  judge_candidate(f, null, true);
   EXPECT_TRUE(f.accepted);
   EXPECT_TRUE(f.within_noise);
   f.run = run(21.5, 5.0);
-  judge_candidate(f, {run(40.0, 10.0)}, 12, true);
+  judge_candidate(f, {run(40.0, 10.0)}, true);
   EXPECT_TRUE(f.accepted);
   EXPECT_FALSE(f.within_noise);
-  EXPECT_THROW(judge_candidate(f, {}, 12, true), std::invalid_argument);
+  EXPECT_THROW(judge_candidate(f, {}, true), std::invalid_argument);
+}
+
+// A candidate whose gauge read no modulus has no laboratory E term: its chi2 over its own 13
+// terms (22) reads far below the null's best over 14 (22 + 9 + 1 = 32), yet over the 13 terms all
+// have it is 22 + ln 13 = 24.56 against the null's 23, and is not accepted (blind case 16, stop 41).
+TEST(JudgeCandidate, ComparesOverTheTermsTheCandidateAndTheNullRunsAllHave) {
+  auto run = [](double curves, double held, double lab_E, double lab_nu) {
+    LoopRun r;
+    for (int i = 0; i < 8; ++i) r.terms.push_back((curves - held) / 8.0), r.term_held_out.push_back(false);
+    for (int i = 0; i < 4; ++i) r.terms.push_back(held / 4.0), r.term_held_out.push_back(true);
+    for (double z2 : {lab_E, lab_nu}) r.terms.push_back(z2), r.term_held_out.push_back(false);
+    r.all = chi_square_of(r, Chi2Tests::all);
+    r.fit = chi_square_of(r, Chi2Tests::fit);
+    r.held_out = chi_square_of(r, Chi2Tests::held_out);
+    return r;
+  };
+  const std::vector<LoopRun> null{run(30.0, 10.0, 4.0, 1.0), run(22.0, 9.0, 9.0, 1.0), run(25.0, 6.0, 1.0, 1.0)};
+  CandidateFit f;
+  f.run = run(21.0, 5.0, NAN, 1.0);
+  EXPECT_EQ(f.run.all.segments, 13);
+  EXPECT_DOUBLE_EQ(f.run.all.value, 22.0);
+  judge_candidate(f, null, true);
+  EXPECT_DOUBLE_EQ(f.null_chi2, 23.0);  // the second null run over the 13 common terms
+  EXPECT_NEAR(f.delta_bic, 22.0 + std::log(13.0) - 23.0, 1e-12);
+  EXPECT_TRUE(f.held_out_better);
+  EXPECT_FALSE(f.accepted);
+  f.run = run(17.0, 5.0, NAN, 1.0);  // 18 + 2.56 < 23: better on what it and the null both observe
+  judge_candidate(f, null, true);
+  EXPECT_TRUE(f.accepted);
 }
 
 // The residual an accepted candidate leaves is noise when the mean of its realizations' chi2 is at
@@ -655,6 +688,51 @@ TEST(WithinOwnNoise, ReadsTheMeanOfTheRealizationsNotTheSelectedRun) {
   EXPECT_FALSE(within_own_noise({22.0, 25.0, 24.0, 24.0}, 14));  // 23.75: the first below, the mean above
   EXPECT_TRUE(within_own_noise({chi_square_95(14)}, 14));  // at the point itself
   EXPECT_THROW(within_own_noise({}, 14), std::invalid_argument);
+}
+
+// Runs are compared over the terms every one of them has: with the same terms each run's own
+// sums to the last bit, a term one run lacks is dropped for all, the fit and held-out selections
+// read only their tests' terms, and runs with different term orders are refused.
+TEST(ChiSquare, RunsAreComparedOverTheTermsTheyAllHave) {
+  auto run = [](std::vector<double> terms) {
+    LoopRun r;
+    r.terms = std::move(terms);
+    r.term_held_out = {false, true, false, false};
+    return r;
+  };
+  const LoopRun a = run({1.0, 2.0, 3.0, 4.0}), b = run({0.5, 1.5, NAN, 2.0}), d = run({3.0, 3.0, NAN, 3.0});
+  const ChiSquare own = chi_square_of(a, Chi2Tests::all);
+  EXPECT_EQ(own.value, 10.0);
+  EXPECT_EQ(own.segments, 4);
+  EXPECT_EQ(chi_square_of(a, Chi2Tests::fit).value, 8.0);
+  EXPECT_EQ(chi_square_of(a, Chi2Tests::held_out).value, 2.0);
+  EXPECT_EQ(chi_square_of(b, Chi2Tests::all).segments, 3);
+  const std::vector<ChiSquare> same = common_chi_square({&a, &a}, Chi2Tests::all);
+  EXPECT_EQ(same[0].value, own.value);
+  EXPECT_EQ(same[1].segments, own.segments);
+  const std::vector<ChiSquare> all = common_chi_square({&a, &b}, Chi2Tests::all);
+  EXPECT_EQ(all[0].value, 7.0);  // a without its third term, which b lacks
+  EXPECT_EQ(all[0].segments, 3);
+  EXPECT_EQ(all[1].value, 4.0);
+  const std::vector<ChiSquare> fit = common_chi_square({&a, &b}, Chi2Tests::fit);
+  EXPECT_EQ(fit[0].value, 5.0);
+  EXPECT_EQ(fit[0].segments, 2);
+  EXPECT_EQ(fit[1].value, 2.5);
+  const std::vector<ChiSquare> held = common_chi_square({&a, &b}, Chi2Tests::held_out);
+  EXPECT_EQ(held[0].value, 2.0);
+  EXPECT_EQ(held[1].value, 1.5);
+  // d's own 9 reads below a's 10, but over the terms both have it is 9 against 7.
+  EXPECT_LT(chi_square_of(d, Chi2Tests::all).value, own.value);
+  EXPECT_FALSE(lower_chi_square(d, a, Chi2Tests::all));
+  EXPECT_TRUE(lower_chi_square(a, d, Chi2Tests::all));
+  LoopRun shorter = a;
+  shorter.terms.pop_back();
+  shorter.term_held_out.pop_back();
+  EXPECT_THROW(common_chi_square({&a, &shorter}, Chi2Tests::all), std::invalid_argument);
+  LoopRun reflagged = a;
+  reflagged.term_held_out = {true, false, false, false};
+  EXPECT_THROW(common_chi_square({&a, &reflagged}, Chi2Tests::all), std::invalid_argument);
+  EXPECT_TRUE(common_chi_square({}, Chi2Tests::all).empty());
 }
 
 TEST(ChiSquare, NinetyFivePercentPointMatchesTheTable) {

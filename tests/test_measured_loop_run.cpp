@@ -168,6 +168,11 @@ TEST(MeasuredLoop, AddsNothingWithoutAnEffectAndResumesToTheSameOutcome) {
   EXPECT_EQ(again.runs, o.runs);
   EXPECT_EQ(again.verdict, o.verdict);
   EXPECT_EQ(again.base.all.value, o.base.all.value);  // bit for bit: jobs are pure functions
+  // Read back whole, the loop states what its runs cost when they were made, not its read.
+  const LoopOutcome read = b.loop(d, "none", true);
+  EXPECT_EQ(read.reused, read.runs);
+  EXPECT_GT(again.run_wall_s, 10.0 * read.wall_s);
+  EXPECT_EQ(read.run_wall_s, again.run_wall_s);
 }
 
 // Why the loop offers realizations that reorder the failures (measured_loop.hpp, Realizations):

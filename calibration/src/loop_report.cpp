@@ -119,7 +119,7 @@ json to_json(const LoopOutcome& o) {
                     {"strength_scale", f.strength_scale}, {"E_c_scale", f.E_scale}, {"bic", f.bic}, {"delta_bic", f.delta_bic},
                     {"null_chi2", f.null_chi2}, {"null_held_out_chi2", f.null_held_out_chi2},
                     {"held_out_better", f.held_out_better}, {"within_noise", f.within_noise}, {"accepted", f.accepted},
-                    {"own_scatter_chi2", f.own_scatter_chi2}, {"path_value_chi2_fit_tests", path}, {"run", run_json(f.run)}, {"rms_percent", rms_percent(f.run)}, {"floor_rms_percent", floor_percent(f.run)}});
+                    {"own_scatter_chi2", f.own_scatter_chi2}, {"path_value_chi2_fit_tests", path}, {"path_segments", f.path_segments}, {"run", run_json(f.run)}, {"rms_percent", rms_percent(f.run)}, {"floor_rms_percent", floor_percent(f.run)}});
   }
   json held = json::array();
   for (std::size_t i : o.held_out) held.push_back(i);
@@ -153,7 +153,7 @@ json to_json(const LoopOutcome& o) {
                                   {"interval_open", {f.interval.lo_open, f.interval.hi_open}},
                                   {"chi2_start", f.chi2_start}, {"chi2_value", f.chi2_value},
                                   {"chi2_scatter_sd", or_null(f.chi2_scatter_sd)}, {"E_c_scale", f.E_scale},
-                                  {"strength_scale", f.strength_scale}, {"path", path}};
+                                  {"strength_scale", f.strength_scale}, {"path", path}, {"path_segments", f.path_segments}};
                     }()}}},
           {"model_scatter", {{"realizations", realizations_name(o.realizations)},
                              {"peak_sd_MPa", [&] {
@@ -186,7 +186,7 @@ json to_json(const LoopOutcome& o) {
           {"chi2_after", after ? json(after->run.all.value) : json()},
           {"runs", o.runs},
           {"runs_from_history", o.reused},
-          {"wall_s", o.wall_s}};
+          {"wall_s", o.wall_s}, {"run_wall_s", o.run_wall_s}};
 }
 
 void write_loop_report(const std::string& dir_in, const Dataset& data, const LoopOutcome& o) {
@@ -207,7 +207,8 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
   md << "Uncertainty per point: stress " << f4(o.uncertainty_stress * 1e-6) << " MPa, strain " << f4(o.uncertainty_strain)
      << (o.uncertainty_stated ? " (stated by the dataset)" : " (not stated: 1% of full scale assumed)") << "; strain measure "
      << o.strain_measure << (o.strain_reading_check.empty() ? "" : " (the dataset does not say: read as the platens')") << ". " << o.runs
-     << " model runs (" << o.reused << " from the history), " << f4(o.wall_s) << " s.\n\n";
+     << " model runs (" << o.reused << " from the history), " << f4(o.run_wall_s)
+     << " s of wall time summed over the runs as each was made; this read " << f4(o.wall_s) << " s.\n\n";
   if (!o.strain_reading_check.empty()) {
     md << "Strain reading check (no decision reads it): chi2 of the start's realizations, each reading scored with its own scatter:";
     for (const StrainReadingCheck& c : o.strain_reading_check) {
@@ -230,7 +231,9 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
        << f4(f.interval.hi) << (f.interval.hi_open ? " (open)" : "") << "), chi2 " << f4(f.chi2_value) << " against "
        << f4(f.chi2_start) << " at the start's " << f4(f.start) << " (chi2's sd between the start's realizations "
        << f4(f.chi2_scatter_sd) << "); E_c x" << f4(f.E_scale) << " and strengths x" << f4(f.strength_scale)
-       << " there. Tried (K_s/K_n: chi2):";
+       << " there. Tried (K_s/K_n: chi2"
+       << (f.path_segments != o.base.all.segments ? " over the " + std::to_string(f.path_segments) + " terms every value read" : "")
+       << "):";
     for (const auto& [v, chi2] : f.path) md << " " << f4(v) << ": " << f4(chi2) << ";";
     md << "\n\n";
   }

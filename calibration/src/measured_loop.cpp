@@ -287,6 +287,7 @@ private:
       ++fresh_;
     }
     ++o_.runs;
+    o_.run_wall_s += r.wall_s;
     score(r);
     if (say_) {
       std::ostringstream os;
@@ -324,20 +325,19 @@ private:
       if (!noise.curves.lateral_point_variance.empty()) errors.lateral_model_variance = noise.curves.lateral_point_variance[k];
       r.residual.push_back(curve_residual(measured_curve(t), model_curve(r.points[k], gauge), t.confining_pressure, errors));
     }
-    r.all = chi_square(r.residual);
-    std::vector<CurveResidual> fit, held;
-    for (std::size_t k = 0; k < r.residual.size(); ++k)
-      (std::find(held_.begin(), held_.end(), k) != held_.end() ? held : fit).push_back(r.residual[k]);
-    r.fit = chi_square(fit);
-    r.held_out = chi_square(held);
-    // One more observation of the unconfined test (never held out), z its reading over its sd.
-    const auto add_term = [&r](double z) {
-      if (!std::isfinite(z)) return;
-      for (ChiSquare* c : {&r.all, &r.fit}) {
-        c->value += z * z;
-        ++c->segments;
-      }
+    r.terms.clear();
+    r.term_held_out.clear();
+    const auto add_term = [&r](double chi2, bool held) {
+      r.terms.push_back(chi2);
+      r.term_held_out.push_back(held);
     };
+    for (std::size_t k = 0; k < r.residual.size(); ++k) {
+      const bool held = std::find(held_.begin(), held_.end(), k) != held_.end();
+      for (const SegmentResidual& g : r.residual[k].segment) add_term(g.points > 0 ? g.chi2 : NAN, held);
+      for (const SegmentResidual& g : r.residual[k].lateral) add_term(g.points > 0 ? g.chi2 : NAN, held);
+    }
+    // One more observation of the unconfined test (never held out), z its reading over its sd.
+    const auto add_z = [&add_term](double z) { add_term(z * z, false); };
     // The laboratory E: its reading against the gauge E over its sd, the two specimens' scatter
     // (modulus_evidence.hpp). (A run whose gauge read no modulus, E_gauge NaN or 0, has no such term.)
     // Each as its normal score: its sd is the realizations', of few degrees of freedom
@@ -347,13 +347,16 @@ private:
     if (E_from_gauge_ && std::isfinite(noise.gauge_log_var) && noise.gauge_log_var > 0.0 && std::isfinite(E_gauge) && E_gauge > 0.0)
       r.lab_modulus_z = normal_score_of_t(std::log(o_.E_target / E_gauge) / std::sqrt(specimens_in_residual * noise.gauge_log_var),
                                           noise.gauge_log_dof);
-    add_term(r.lab_modulus_z);
+    add_z(r.lab_modulus_z);
     // So is the laboratory nu, which no rescale of the base moves (modulus_evidence.hpp).
     r.lab_poisson_z = nu_from_gauge_ ? normal_score_of_t(laboratory_poisson_z(d_.laboratory.nu, unconfined_gauge_nu(r).value_or(NAN),
                                                                               noise.gauge_nu_var, specimens_in_residual),
                                                          noise.gauge_nu_dof)
                                      : NAN;
-    add_term(r.lab_poisson_z);
+    add_z(r.lab_poisson_z);
+    r.all = chi_square_of(r, Chi2Tests::all);
+    r.fit = chi_square_of(r, Chi2Tests::fit);
+    r.held_out = chi_square_of(r, Chi2Tests::held_out);
   }
 
   // The peaks' own noise as a relative tolerance on their mean ratio: below it a re-fit of the
@@ -552,7 +555,7 @@ private:
       q.contact.E_c *= fe;
       q = scaled_strength(q, fc);
       LoopRun t = run("fit", "E_c and strengths rescaled", q);
-      if (!(t.all.value < r.all.value)) break;
+      if (!lower_chi_square(t, r, Chi2Tests::all)) break;
       p = q;
       moved = true;
       r = std::move(t);
@@ -591,7 +594,9 @@ private:
           const double ratio = std::exp(u);
           return rescaled("fit", "K_s/K_n " + label_number(ratio), k, 2, [&](const Scales& s) { return at_ratio(ratio, s); });
         },
-        [](const LoopRun& x) { return x.all.value; })];
+        Chi2Tests::all)];
+    f.chi2_start = tried.front().chi2;  // over the terms every value has, as the path
+    f.path_segments = best.segments;
     std::vector<std::pair<double, double>> search_points;
     for (const Tried& t : tried) {
       f.path.emplace_back(std::exp(t.u), t.chi2);
@@ -666,7 +671,7 @@ private:
       if (fe == 1.0 && fc == 1.0) break;
       const Scales next{k.E * fe, k.strength * fc};
       LoopRun t = run(stage, what + scales_label(next), make(next));
-      if (!(t.all.value < r.all.value)) break;
+      if (!lower_chi_square(t, r, Chi2Tests::all)) break;
       k = next;
       r = std::move(t);
     }
@@ -694,16 +699,18 @@ private:
     double u, chi2;
     Scales scale;
     LoopRun run;
+    int segments = 0;  // the terms chi2 sums: those every value tried has
   };
 
   // The add step's search (and the base fit's on K_s/K_n) on u in [ulo, uhi], from the values in
   // `tried`: u_start first (NaN: none), then `evaluations` values by next_search_values with its
   // wall at twice chi2's scatter `chi2_sd`, then, once that scatter reaches Delta chi2's unit, the
   // vertex of parabola_minimum. at(u, k) runs u with the scales k (a warm start in, re-fitted
-  // out); chi2_of reads what is minimised. Returns the index in `tried` of the value chosen: the
-  // vertex's run, else the least chi2.
+  // out); what is minimised is the chi2 of `tests`, every value's over the terms all the values
+  // tried have (common_chi_square: restated as each value is added). Returns the index in `tried`
+  // of the value chosen: the vertex's run, else the least chi2.
   std::size_t search(std::vector<Tried>& tried, double u_start, double ulo, double uhi, double chi2_sd, int evaluations,
-                     const std::function<LoopRun(double, Scales&)>& at, const std::function<double(const LoopRun&)>& chi2_of) {
+                     const std::function<LoopRun(double, Scales&)>& at, Chi2Tests tests) {
     // Values closer than min_step to one tried are not tried: the chi2 of a chaotic specimen is
     // noisy (the base's realizations differ by several units), so near values tell nothing apart.
     const double min_step = 0.05 * (uhi - ulo);
@@ -721,14 +728,24 @@ private:
       auto mix = [w](double x, double y) { return std::exp((1.0 - w) * std::log(x) + w * std::log(y)); };
       return Scales{mix(below->scale.E, above->scale.E), mix(below->scale.strength, above->scale.strength)};
     };
+    auto restate = [&] {
+      std::vector<const LoopRun*> runs;
+      for (const Tried& t : tried) runs.push_back(&t.run);
+      const std::vector<ChiSquare> c = common_chi_square(runs, tests);
+      for (std::size_t i = 0; i < tried.size(); ++i) {
+        tried[i].chi2 = c[i].value;
+        tried[i].segments = c[i].segments;
+      }
+    };
+    restate();
     auto try_u = [&](double u) {
       u = std::clamp(u, ulo, uhi);
       for (const Tried& t : tried)
         if (std::abs(t.u - u) < 0.5 * min_step) return false;
       Scales scale = warm_start(u);
       LoopRun r = at(u, scale);
-      const double chi2 = chi2_of(r);
-      tried.push_back({u, chi2, scale, std::move(r)});
+      tried.push_back({u, NAN, scale, std::move(r)});
+      restate();
       return true;
     };
     const double wall = std::isfinite(chi2_sd) ? 2.0 * chi2_sd : 0.0;
@@ -778,7 +795,7 @@ private:
     const double u_probe = c.to_u(c.probe), u_start = c.log_scale ? u_probe + std::log(a) : ulo + a * (u_probe - ulo);
     const Tried& best = tried[search(
         tried, u_start, ulo, uhi, chi2_sd, s_.fit_evaluations,
-        [&](double u, Scales& k) { return at_value("add", c, c.from_u(u), k, 2); }, [](const LoopRun& r) { return r.fit.value; })];
+        [&](double u, Scales& k) { return at_value("add", c, c.from_u(u), k, 2); }, Chi2Tests::fit)];
     CandidateFit f;
     f.effect = c.effect;
     f.parameter = c.parameter;
@@ -791,7 +808,8 @@ private:
       f.search.emplace_back(t.u, t.chi2);
     }
     std::sort(f.path.begin(), f.path.end());
-    set_sigma(f, chi2_sd, f.run.fit.value);  // the base's scatter until its own is measured
+    f.path_segments = best.segments;
+    set_sigma(f, chi2_sd, best.chi2);  // the base's scatter until its own is measured
     return f;
   }
 
@@ -800,11 +818,13 @@ private:
     double mean = NAN, sd = NAN;
   };
   Chi2Scatter chi2_scatter(std::vector<LoopRun> runs, const Noise& noise) const {
-    std::vector<double> chi2;
+    std::vector<const LoopRun*> scored;
     for (LoopRun& r : runs) {
       score(r, noise);
-      chi2.push_back(r.fit.value);
+      scored.push_back(&r);
     }
+    std::vector<double> chi2;
+    for (const ChiSquare& c : common_chi_square(scored, Chi2Tests::fit)) chi2.push_back(c.value);
     const auto m = sample_moments(chi2);
     return {m.mean, std::sqrt(m.variance)};  // sd NaN for fewer than two
   }
@@ -873,7 +893,6 @@ private:
   }
 
   void add() {
-    const int n = o_.base.all.segments;
     for (const CandidateScore& sc : o_.ranking) {
       if (static_cast<int>(o_.fits.size()) >= s_.candidates_to_fit) break;
       if (sc.projection.explained <= 0.0) continue;
@@ -881,7 +900,7 @@ private:
       std::vector<LoopRun> null = realizations_;
       const Scales k{f.E_scale, f.strength_scale};
       if (k.E != 1.0 || k.strength != 1.0) null.push_back(run("add", "base" + scales_label(k), scaled(k)));
-      judge_candidate(f, null, n, !held_.empty());
+      judge_candidate(f, null, !held_.empty());
       if (f.accepted) own_scatter(f);
       const bool sufficient = names_a_value(f) && f.within_noise;
       o_.fits.push_back(std::move(f));
@@ -1073,16 +1092,62 @@ double searched_value_sd(const std::vector<std::pair<double, double>>& tried, do
   return std::max(curvature, searched_value_interval(tried, u_chosen, reference, chi2_scatter_sd).half_width());
 }
 
-void judge_candidate(CandidateFit& f, const std::vector<LoopRun>& null, int segments, bool has_held_out) {
-  if (null.empty()) throw std::invalid_argument("judge_candidate: no null run");
-  f.null_chi2 = f.null_held_out_chi2 = INFINITY;
-  for (const LoopRun& b : null) {
-    f.null_chi2 = std::min(f.null_chi2, b.all.value);
-    f.null_held_out_chi2 = std::min(f.null_held_out_chi2, b.held_out.value);
+namespace {
+
+// The sum of `terms` of `tests` (held: which are a held-out test's) where `has` is finite too.
+ChiSquare sum_of_terms(const std::vector<double>& terms, const std::vector<bool>& held, const std::vector<double>& has,
+                       Chi2Tests tests) {
+  ChiSquare c;
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    if (!std::isfinite(terms[i]) || !std::isfinite(has[i]) || (tests == Chi2Tests::fit && held[i]) ||
+        (tests == Chi2Tests::held_out && !held[i]))
+      continue;
+    c.value += terms[i];
+    ++c.segments;
   }
-  f.bic = f.run.all.value + std::log(static_cast<double>(segments));  // k = 1 parameter more than the base
+  return c;
+}
+
+}  // namespace
+
+ChiSquare chi_square_of(const LoopRun& r, Chi2Tests tests) {
+  if (r.term_held_out.size() != r.terms.size()) throw std::invalid_argument("chi_square_of: a run's terms and their held-out flags differ in number");
+  return sum_of_terms(r.terms, r.term_held_out, r.terms, tests);
+}
+
+std::vector<ChiSquare> common_chi_square(const std::vector<const LoopRun*>& runs, Chi2Tests tests) {
+  std::vector<ChiSquare> out;
+  if (runs.empty()) return out;
+  std::vector<double> common = runs.front()->terms;  // NaN where any run has no term
+  for (const LoopRun* r : runs) {
+    if (r->terms.size() != common.size() || r->term_held_out != runs.front()->term_held_out)
+      throw std::invalid_argument("common_chi_square: runs with different terms (" + std::to_string(r->terms.size()) + " against " +
+                                  std::to_string(common.size()) + ")");
+    for (std::size_t i = 0; i < common.size(); ++i)
+      if (!std::isfinite(r->terms[i])) common[i] = NAN;
+  }
+  for (const LoopRun* r : runs) out.push_back(sum_of_terms(r->terms, r->term_held_out, common, tests));
+  return out;
+}
+
+bool lower_chi_square(const LoopRun& a, const LoopRun& b, Chi2Tests tests) {
+  const std::vector<ChiSquare> c = common_chi_square({&a, &b}, tests);
+  return c[0].value < c[1].value;
+}
+
+void judge_candidate(CandidateFit& f, const std::vector<LoopRun>& null, bool has_held_out) {
+  if (null.empty()) throw std::invalid_argument("judge_candidate: no null run");
+  std::vector<const LoopRun*> runs{&f.run};
+  for (const LoopRun& b : null) runs.push_back(&b);
+  const std::vector<ChiSquare> all = common_chi_square(runs, Chi2Tests::all), held = common_chi_square(runs, Chi2Tests::held_out);
+  f.null_chi2 = f.null_held_out_chi2 = INFINITY;
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    f.null_chi2 = std::min(f.null_chi2, all[k].value);
+    f.null_held_out_chi2 = std::min(f.null_held_out_chi2, held[k].value);
+  }
+  f.bic = all.front().value + std::log(static_cast<double>(all.front().segments));  // k = 1 parameter more than the base
   f.delta_bic = f.bic - f.null_chi2;
-  f.held_out_better = !has_held_out || f.run.held_out.value < f.null_held_out_chi2;
+  f.held_out_better = !has_held_out || held.front().value < f.null_held_out_chi2;
   f.within_noise = f.run.all.value <= chi_square_95(f.run.all.segments);
   f.accepted = f.delta_bic < 0.0 && f.held_out_better;
 }
