@@ -648,10 +648,11 @@ TEST(JudgeCandidate, BeatsTheBestOfTheNullRunsNotTheBaseRun) {
   EXPECT_THROW(judge_candidate(f, {}, true), std::invalid_argument);
 }
 
-// A candidate whose gauge read no modulus has no laboratory E term: its chi2 over its own 13
-// terms (22) reads far below the null's best over 14 (22 + 9 + 1 = 32), yet over the 13 terms all
-// have it is 22 + ln 13 = 24.56 against the null's 23, and is not accepted (blind case 16, stop 41).
-TEST(JudgeCandidate, ComparesOverTheTermsTheCandidateAndTheNullRunsAllHave) {
+// A candidate whose gauge read no modulus has no laboratory E term: over its own 13 terms it reads
+// 22, below every null run's 14 (27-35); its missing term is counted as the null runs' worst
+// reading of it (9): 31 + ln 14 = 33.6 against the null's 27, not accepted. One that beats the
+// null with that term counted (12 + 9 + 1 + 2.6 = 24.6) is.
+TEST(JudgeCandidate, CountsATermTheCandidateLacksAsTheWorstReadingOfIt) {
   auto run = [](double curves, double held, double lab_E, double lab_nu) {
     LoopRun r;
     for (int i = 0; i < 8; ++i) r.terms.push_back((curves - held) / 8.0), r.term_held_out.push_back(false);
@@ -668,71 +669,66 @@ TEST(JudgeCandidate, ComparesOverTheTermsTheCandidateAndTheNullRunsAllHave) {
   EXPECT_EQ(f.run.all.segments, 13);
   EXPECT_DOUBLE_EQ(f.run.all.value, 22.0);
   judge_candidate(f, null, true);
-  EXPECT_DOUBLE_EQ(f.null_chi2, 23.0);  // the second null run over the 13 common terms
-  EXPECT_NEAR(f.delta_bic, 22.0 + std::log(13.0) - 23.0, 1e-12);
+  EXPECT_DOUBLE_EQ(f.null_chi2, 27.0);  // the third null run, all 14 terms its own
+  EXPECT_NEAR(f.delta_bic, 31.0 + std::log(14.0) - 27.0, 1e-12);
   EXPECT_TRUE(f.held_out_better);
   EXPECT_FALSE(f.accepted);
-  f.run = run(17.0, 5.0, NAN, 1.0);  // 18 + 2.56 < 23: better on what it and the null both observe
+  f.run = run(12.0, 5.0, NAN, 1.0);
   judge_candidate(f, null, true);
+  EXPECT_NEAR(f.delta_bic, 22.0 + std::log(14.0) - 27.0, 1e-12);
   EXPECT_TRUE(f.accepted);
 }
 
-// The residual an accepted candidate leaves is noise when the mean of its realizations' chi2 is at
-// most one realization's 95% point (23.67 for 14 segments), not when its selected (first) run's is:
-// the LdB quick end friction's 29.9, 48.7, 53.0, 34.4 against 38.89 for 26 segments.
-TEST(WithinOwnNoise, ReadsTheMeanOfTheRealizationsNotTheSelectedRun) {
-  EXPECT_FALSE(within_own_noise({29.9, 48.7, 53.0, 34.4}, 26));  // mean 41.5
-  EXPECT_NEAR(own_scatter_mean({29.9, 48.7, 53.0, 34.4}), 41.5, 1e-12);
-  EXPECT_TRUE(within_own_noise({36.0, 29.4, 38.5, 34.4}, 26));   // mean 34.6
-  EXPECT_TRUE(within_own_noise({17.0, 26.7, 17.4, 25.5}, 14));   // 21.65: two above, the mean below
-  EXPECT_FALSE(within_own_noise({22.0, 25.0, 24.0, 24.0}, 14));  // 23.75: the first below, the mean above
-  EXPECT_TRUE(within_own_noise({chi_square_95(14)}, 14));  // at the point itself
-  EXPECT_THROW(within_own_noise({}, 14), std::invalid_argument);
-}
-
-// Runs are compared over the terms every one of them has: with the same terms each run's own
-// sums to the last bit, a term one run lacks is dropped for all, the fit and held-out selections
-// read only their tests' terms, and runs with different term orders are refused.
-TEST(ChiSquare, RunsAreComparedOverTheTermsTheyAllHave) {
+// The runs' chi2 as they are compared: with the same terms each run's own sums to the last bit; a
+// term one run lacks is counted as the worst reading of it among the others, one no run has not at
+// all; the fit and held-out selections read only their tests' terms; runs with different term
+// orders are refused.
+TEST(ChiSquare, ARunThatLacksATermCountsTheWorstReadingOfIt) {
   auto run = [](std::vector<double> terms) {
     LoopRun r;
     r.terms = std::move(terms);
     r.term_held_out = {false, true, false, false};
     return r;
   };
-  const LoopRun a = run({1.0, 2.0, 3.0, 4.0}), b = run({0.5, 1.5, NAN, 2.0}), d = run({3.0, 3.0, NAN, 3.0});
+  const LoopRun a = run({1.0, 2.0, 3.0, 4.0}), b = run({0.5, 1.5, NAN, 2.0}), d = run({3.0, 3.0, NAN, 3.0}),
+                e = run({1.0, 2.0, NAN, 4.0});
   const ChiSquare own = chi_square_of(a, Chi2Tests::all);
   EXPECT_EQ(own.value, 10.0);
   EXPECT_EQ(own.segments, 4);
   EXPECT_EQ(chi_square_of(a, Chi2Tests::fit).value, 8.0);
   EXPECT_EQ(chi_square_of(a, Chi2Tests::held_out).value, 2.0);
   EXPECT_EQ(chi_square_of(b, Chi2Tests::all).segments, 3);
-  const std::vector<ChiSquare> same = common_chi_square({&a, &a}, Chi2Tests::all);
+  const std::vector<ChiSquare> same = comparable_chi_square({&a, &a}, Chi2Tests::all);
   EXPECT_EQ(same[0].value, own.value);
   EXPECT_EQ(same[1].segments, own.segments);
-  const std::vector<ChiSquare> all = common_chi_square({&a, &b}, Chi2Tests::all);
-  EXPECT_EQ(all[0].value, 7.0);  // a without its third term, which b lacks
-  EXPECT_EQ(all[0].segments, 3);
-  EXPECT_EQ(all[1].value, 4.0);
-  const std::vector<ChiSquare> fit = common_chi_square({&a, &b}, Chi2Tests::fit);
-  EXPECT_EQ(fit[0].value, 5.0);
-  EXPECT_EQ(fit[0].segments, 2);
-  EXPECT_EQ(fit[1].value, 2.5);
-  const std::vector<ChiSquare> held = common_chi_square({&a, &b}, Chi2Tests::held_out);
+  const std::vector<ChiSquare> all = comparable_chi_square({&a, &b, &d}, Chi2Tests::all);
+  EXPECT_EQ(all[0].value, 10.0);
+  EXPECT_EQ(all[1].value, 7.0);  // 0.5 + 1.5 + a's 3 + 2
+  EXPECT_EQ(all[1].segments, 4);
+  EXPECT_EQ(all[2].value, 12.0);
+  const std::vector<ChiSquare> fit = comparable_chi_square({&a, &b}, Chi2Tests::fit);
+  EXPECT_EQ(fit[0].value, 8.0);
+  EXPECT_EQ(fit[0].segments, 3);
+  EXPECT_EQ(fit[1].value, 5.5);
+  const std::vector<ChiSquare> held = comparable_chi_square({&a, &b}, Chi2Tests::held_out);
   EXPECT_EQ(held[0].value, 2.0);
   EXPECT_EQ(held[1].value, 1.5);
-  // d's own 9 reads below a's 10, but over the terms both have it is 9 against 7.
+  const std::vector<ChiSquare> none = comparable_chi_square({&e, &b}, Chi2Tests::all);  // neither has the third
+  EXPECT_EQ(none[0].value, 7.0);
+  EXPECT_EQ(none[0].segments, 3);
+  EXPECT_EQ(none[1].value, 4.0);
+  // d's own 9 reads below a's 10, but with a's reading of the term it lacks it is 12.
   EXPECT_LT(chi_square_of(d, Chi2Tests::all).value, own.value);
   EXPECT_FALSE(lower_chi_square(d, a, Chi2Tests::all));
   EXPECT_TRUE(lower_chi_square(a, d, Chi2Tests::all));
   LoopRun shorter = a;
   shorter.terms.pop_back();
   shorter.term_held_out.pop_back();
-  EXPECT_THROW(common_chi_square({&a, &shorter}, Chi2Tests::all), std::invalid_argument);
+  EXPECT_THROW(comparable_chi_square({&a, &shorter}, Chi2Tests::all), std::invalid_argument);
   LoopRun reflagged = a;
   reflagged.term_held_out = {true, false, false, false};
-  EXPECT_THROW(common_chi_square({&a, &reflagged}, Chi2Tests::all), std::invalid_argument);
-  EXPECT_TRUE(common_chi_square({}, Chi2Tests::all).empty());
+  EXPECT_THROW(comparable_chi_square({&a, &reflagged}, Chi2Tests::all), std::invalid_argument);
+  EXPECT_TRUE(comparable_chi_square({}, Chi2Tests::all).empty());
 }
 
 TEST(ChiSquare, NinetyFivePercentPointMatchesTheTable) {

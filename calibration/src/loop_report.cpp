@@ -232,7 +232,9 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
        << f4(f.chi2_start) << " at the start's " << f4(f.start) << " (chi2's sd between the start's realizations "
        << f4(f.chi2_scatter_sd) << "); E_c x" << f4(f.E_scale) << " and strengths x" << f4(f.strength_scale)
        << " there. Tried (K_s/K_n: chi2"
-       << (f.path_segments != o.base.all.segments ? " over the " + std::to_string(f.path_segments) + " terms every value read" : "")
+       << (f.path_segments != o.base.all.segments
+               ? " over the " + std::to_string(f.path_segments) + " terms any value read, one a value lacks counted as the worst reading of it"
+               : "")
        << "):";
     for (const auto& [v, chi2] : f.path) md << " " << f4(v) << ": " << f4(chi2) << ";";
     md << "\n\n";

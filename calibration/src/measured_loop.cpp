@@ -595,7 +595,7 @@ private:
           return rescaled("fit", "K_s/K_n " + label_number(ratio), k, 2, [&](const Scales& s) { return at_ratio(ratio, s); });
         },
         Chi2Tests::all)];
-    f.chi2_start = tried.front().chi2;  // over the terms every value has, as the path
+    f.chi2_start = tried.front().chi2;  // compared with the other values', as the path
     f.path_segments = best.segments;
     std::vector<std::pair<double, double>> search_points;
     for (const Tried& t : tried) {
@@ -706,8 +706,8 @@ private:
   // `tried`: u_start first (NaN: none), then `evaluations` values by next_search_values with its
   // wall at twice chi2's scatter `chi2_sd`, then, once that scatter reaches Delta chi2's unit, the
   // vertex of parabola_minimum. at(u, k) runs u with the scales k (a warm start in, re-fitted
-  // out); what is minimised is the chi2 of `tests`, every value's over the terms all the values
-  // tried have (common_chi_square: restated as each value is added). Returns the index in `tried`
+  // out); what is minimised is the chi2 of `tests`, every value's compared with all the values
+  // tried (comparable_chi_square: restated as each value is added). Returns the index in `tried`
   // of the value chosen: the vertex's run, else the least chi2.
   std::size_t search(std::vector<Tried>& tried, double u_start, double ulo, double uhi, double chi2_sd, int evaluations,
                      const std::function<LoopRun(double, Scales&)>& at, Chi2Tests tests) {
@@ -731,7 +731,7 @@ private:
     auto restate = [&] {
       std::vector<const LoopRun*> runs;
       for (const Tried& t : tried) runs.push_back(&t.run);
-      const std::vector<ChiSquare> c = common_chi_square(runs, tests);
+      const std::vector<ChiSquare> c = comparable_chi_square(runs, tests);
       for (std::size_t i = 0; i < tried.size(); ++i) {
         tried[i].chi2 = c[i].value;
         tried[i].segments = c[i].segments;
@@ -824,7 +824,7 @@ private:
       scored.push_back(&r);
     }
     std::vector<double> chi2;
-    for (const ChiSquare& c : common_chi_square(scored, Chi2Tests::fit)) chi2.push_back(c.value);
+    for (const ChiSquare& c : comparable_chi_square(scored, Chi2Tests::fit)) chi2.push_back(c.value);
     const auto m = sample_moments(chi2);
     return {m.mean, std::sqrt(m.variance)};  // sd NaN for fewer than two
   }
@@ -1094,15 +1094,21 @@ double searched_value_sd(const std::vector<std::pair<double, double>>& tried, do
 
 namespace {
 
-// The sum of `terms` of `tests` (held: which are a held-out test's) where `has` is finite too.
-ChiSquare sum_of_terms(const std::vector<double>& terms, const std::vector<bool>& held, const std::vector<double>& has,
+// Whether term i is one of `tests`.
+bool selected(const std::vector<bool>& held, std::size_t i, Chi2Tests tests) {
+  return tests == Chi2Tests::all || (tests == Chi2Tests::held_out) == held[i];
+}
+
+// The sum of `terms` of `tests` (held: which are a held-out test's), a term it lacks read from
+// `in_place_of` (NaN there too: the term is not counted).
+ChiSquare sum_of_terms(const std::vector<double>& terms, const std::vector<bool>& held, const std::vector<double>& in_place_of,
                        Chi2Tests tests) {
   ChiSquare c;
   for (std::size_t i = 0; i < terms.size(); ++i) {
-    if (!std::isfinite(terms[i]) || !std::isfinite(has[i]) || (tests == Chi2Tests::fit && held[i]) ||
-        (tests == Chi2Tests::held_out && !held[i]))
-      continue;
-    c.value += terms[i];
+    if (!selected(held, i, tests)) continue;
+    const double t = std::isfinite(terms[i]) ? terms[i] : in_place_of[i];
+    if (!std::isfinite(t)) continue;
+    c.value += t;
     ++c.segments;
   }
   return c;
@@ -1112,26 +1118,27 @@ ChiSquare sum_of_terms(const std::vector<double>& terms, const std::vector<bool>
 
 ChiSquare chi_square_of(const LoopRun& r, Chi2Tests tests) {
   if (r.term_held_out.size() != r.terms.size()) throw std::invalid_argument("chi_square_of: a run's terms and their held-out flags differ in number");
-  return sum_of_terms(r.terms, r.term_held_out, r.terms, tests);
+  return sum_of_terms(r.terms, r.term_held_out, std::vector<double>(r.terms.size(), NAN), tests);
 }
 
-std::vector<ChiSquare> common_chi_square(const std::vector<const LoopRun*>& runs, Chi2Tests tests) {
+std::vector<ChiSquare> comparable_chi_square(const std::vector<const LoopRun*>& runs, Chi2Tests tests) {
   std::vector<ChiSquare> out;
   if (runs.empty()) return out;
-  std::vector<double> common = runs.front()->terms;  // NaN where any run has no term
+  const std::size_t n = runs.front()->terms.size();
+  std::vector<double> worst(n, NAN);  // of each term, over the runs that have it
   for (const LoopRun* r : runs) {
-    if (r->terms.size() != common.size() || r->term_held_out != runs.front()->term_held_out)
-      throw std::invalid_argument("common_chi_square: runs with different terms (" + std::to_string(r->terms.size()) + " against " +
-                                  std::to_string(common.size()) + ")");
-    for (std::size_t i = 0; i < common.size(); ++i)
-      if (!std::isfinite(r->terms[i])) common[i] = NAN;
+    if (r->terms.size() != n || r->term_held_out != runs.front()->term_held_out)
+      throw std::invalid_argument("comparable_chi_square: runs with different terms (" + std::to_string(r->terms.size()) + " against " +
+                                  std::to_string(n) + ")");
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::isfinite(r->terms[i])) worst[i] = std::isfinite(worst[i]) ? std::max(worst[i], r->terms[i]) : r->terms[i];
   }
-  for (const LoopRun* r : runs) out.push_back(sum_of_terms(r->terms, r->term_held_out, common, tests));
+  for (const LoopRun* r : runs) out.push_back(sum_of_terms(r->terms, r->term_held_out, worst, tests));
   return out;
 }
 
 bool lower_chi_square(const LoopRun& a, const LoopRun& b, Chi2Tests tests) {
-  const std::vector<ChiSquare> c = common_chi_square({&a, &b}, tests);
+  const std::vector<ChiSquare> c = comparable_chi_square({&a, &b}, tests);
   return c[0].value < c[1].value;
 }
 
@@ -1139,7 +1146,7 @@ void judge_candidate(CandidateFit& f, const std::vector<LoopRun>& null, bool has
   if (null.empty()) throw std::invalid_argument("judge_candidate: no null run");
   std::vector<const LoopRun*> runs{&f.run};
   for (const LoopRun& b : null) runs.push_back(&b);
-  const std::vector<ChiSquare> all = common_chi_square(runs, Chi2Tests::all), held = common_chi_square(runs, Chi2Tests::held_out);
+  const std::vector<ChiSquare> all = comparable_chi_square(runs, Chi2Tests::all), held = comparable_chi_square(runs, Chi2Tests::held_out);
   f.null_chi2 = f.null_held_out_chi2 = INFINITY;
   for (std::size_t k = 1; k < runs.size(); ++k) {
     f.null_chi2 = std::min(f.null_chi2, all[k].value);

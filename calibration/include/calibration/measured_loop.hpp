@@ -45,9 +45,10 @@
 //    best of its realizations at the fitted base and of the base at the candidate's scales: a
 //    search that keeps the best of its values keeps the best of as many realizations, and a
 //    candidate must not win by the extra re-fit of the scales alone), all with the base's scatter.
-//    Every comparison of chi2 between runs (the rescales, the searches, the judgement) reads the
-//    terms all the compared runs have (common_chi_square): a run whose gauge read no modulus, or
-//    whose curve stops short of a segment, would otherwise win by observing less.
+//    Every comparison of chi2 between runs (the rescales, the searches, the judgement) reads every
+//    term any compared run has, one a run lacks counted as the worst reading of it among the
+//    others (comparable_chi_square): a run whose gauge read no modulus, or whose curve stops short
+//    of a segment, would otherwise win by observing less.
 //    The value's sd is chi2's curvature along the search widened by chi2's own scatter between
 //    realizations (fitted_value_sd), or half the span of the values tried that chi2 does not tell
 //    from it (profile_interval) where chi2 is flatter than its curvature says (searched_value_sd). A candidate is attributed only when it lowers the BIC, does not worsen the held-out tests, and
@@ -137,7 +138,7 @@ struct LoopRun {
   // Every term of chi2 in one order for all of a loop's runs (per scored test its four segments,
   // then its three lateral ones; then the laboratory E's and nu's), NaN where this run has none (a
   // segment with no point compared, a gauge that read no modulus), and which are a held-out
-  // test's: what runs are compared over (common_chi_square). all, fit and held_out are their sums.
+  // test's: what runs are compared over (comparable_chi_square). all, fit and held_out are their sums.
   std::vector<double> terms;
   std::vector<bool> term_held_out;
   double wall_s = 0.0;
@@ -147,16 +148,21 @@ struct LoopRun {
 // Which of a run's chi2 terms a sum reads: every test's, the fit tests', the held-out tests' (the
 // laboratory terms are the unconfined test's, never held out: in all and fit).
 enum class Chi2Tests { all, fit, held_out };
-// The sum of a run's terms of `tests` that it has, and how many.
+// The sum of a run's own terms of `tests`, and how many.
 ChiSquare chi_square_of(const LoopRun& r, Chi2Tests tests);
-// Each run's chi2 over the terms of `tests` that every one of `runs` has. A sum of fewer terms
-// reads lower, so runs are compared only on the observations they all make: a run whose gauge read
+// Each run's chi2 over the terms of `tests` that any of `runs` has, a term a run lacks counted as
+// the worst (largest) reading of it among the runs that have it. A sum of fewer terms reads
+// lower, so a run that makes fewer of the observations must not win by it: a run whose gauge read
 // no modulus has no laboratory terms (blind case 16, stop 41: K_s/K_n 0.601 with the strengths
 // x0.294 read 240.2 over 12 segments where its neighbours read 14), and one whose curve stops
-// short of a segment has no term there. Where the runs have the same terms, each run's own sum to
-// the last bit. Throws when the runs' term orders differ.
-std::vector<ChiSquare> common_chi_square(const std::vector<const LoopRun*>& runs, Chi2Tests tests);
-// Whether `a` has the lower chi2 of the two over the terms of `tests` both have.
+// short of a segment has no term there. Dropping such a term from every run instead would throw
+// away what the others observe, and the laboratory nu is what tells K_s/K_n apart (stop 42: on
+// case 16 the search then chose 0.226 +- 0.042 for the planted 0.3; with the worst reading, 0.310
+// +- 0.064). A term no run has is not counted. Where the runs have the same terms, each run's
+// own sum to the last bit. Throws when the runs' term orders differ.
+std::vector<ChiSquare> comparable_chi_square(const std::vector<const LoopRun*>& runs, Chi2Tests tests);
+// Whether `a` has the lower chi2 of the two by comparable_chi_square: a term one lacks counts as
+// the other's, so the two are compared over the terms both have.
 bool lower_chi_square(const LoopRun& a, const LoopRun& b, Chi2Tests tests);
 
 // The unconfined test's gauge nu (ISRM average over 40-60% of the peak: d lateral / d axial, above
@@ -198,7 +204,7 @@ struct StiffnessRatioFit {
   double chi2_start = NAN, chi2_value = NAN, chi2_scatter_sd = NAN;
   double E_scale = 1.0, strength_scale = 1.0;
   std::vector<std::pair<double, double>> path;  // (K_s/K_n, chi2 over every test), by K_s/K_n
-  int path_segments = 0;  // the terms every value tried has, which path's chi2 (and chi2_value) sum
+  int path_segments = 0;  // the terms path's chi2 (and chi2_value) sum: any value tried has (comparable_chi_square)
 };
 
 struct CandidateScore {
@@ -239,7 +245,7 @@ struct CandidateFit {
   bool accepted = false;
   std::vector<std::pair<double, double>> path;  // (value, chi2 on the fit tests)
   std::vector<std::pair<double, double>> search;  // the same in the search's coordinate u
-  int path_segments = 0;  // the terms every value tried has, which path's chi2 sum
+  int path_segments = 0;  // the terms path's chi2 sum: any value tried has (comparable_chi_square)
 };
 
 // The start's realizations scored in one strain reading, with that reading's own scatter (chi2 of
@@ -349,8 +355,8 @@ std::optional<double> parabola_minimum(const std::vector<std::pair<double, doubl
 // base, the base at the candidate's scales): fills null_chi2 and null_held_out_chi2 (the lowest of
 // the null runs'), bic = chi2 + ln(segments), delta_bic against the null's chi2, held_out_better
 // (always, without held-out tests), within_noise (chi2 at most its 95% point) and accepted
-// (delta_bic < 0 and held_out_better). The candidate and the null runs are compared over the
-// terms they all have (common_chi_square), and segments is their number; within_noise reads the
+// (delta_bic < 0 and held_out_better). The candidate and the null runs are compared by
+// comparable_chi_square, and segments is the number of terms it counts; within_noise reads the
 // candidate's own terms.
 void judge_candidate(CandidateFit& f, const std::vector<LoopRun>& null, bool has_held_out);
 
