@@ -13,7 +13,9 @@
 # 82.8 GPa) and is a weak compliance now. Case 15 plants crack_closure (microcracks whose gaps close
 # over the first 1e-3 of strain, stop 32) at 0.3, beside case03's microcracks 0.3 (gaps 1e-4).
 # Case 16 makes the data at K_s/K_n 0.3 against the loop's 0.085 (stop 41): a base parameter mis-set,
-# outside the catalogue (BLIND_LOOP_FLAGS=--fit-ks-kn lets the loop fit it).
+# outside the catalogue (BLIND_LOOP_FLAGS=--fit-ks-kn lets the loop fit it); the packing stage runs
+# the contact law, so its data come from another packing than the loop's. Case 17 mis-sets the same
+# on the loop's own packing (make-dataset --test-set, stop 42).
 # ~6 min a case on 2 cores (the 300-sphere specimen). BLIND_LOOP_FLAGS, when set, is passed to the
 # loop (e.g. BLIND_LOOP_FLAGS="--realizations bond-order").
 set -euo pipefail
@@ -39,6 +41,7 @@ cases=(
   "machine_compliance|--effect machine_compliance=1.5"
   "crack_closure|--effect crack_closure=0.3"
   "ks_kn_mis_set|--set contact.ks_kn=0.3"
+  "ks_kn_mis_set_same_packing|--test-set contact.ks_kn=0.3"
 )
 echo "| case | planted | verdict | effect found | value | sd | error before -> after (%) | floor before, after (%) | largest cut (before / floor) | wall (s, summed over the runs) |" > "$out/summary.md"
 echo "|---|---|---|---|---|---|---|---|---|---|" >> "$out/summary.md"

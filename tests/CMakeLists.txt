@@ -119,6 +119,10 @@ add_test(NAME cli_make_dataset_unknown_effect COMMAND ${make_dataset_exe} --quic
          --key ${CMAKE_CURRENT_BINARY_DIR}/md_bad2_key.json --effect gremlins=1)
 set_tests_properties(cli_make_dataset_unknown_effect PROPERTIES PASS_REGULAR_EXPRESSION
                      "^make-dataset: unknown effect 'gremlins' \\(valid: bond_strength, .*\\)\n$")
+add_test(NAME cli_make_dataset_test_set_specimen COMMAND ${make_dataset_exe} --quick --out ${CMAKE_CURRENT_BINARY_DIR}/md_bad3
+         --key ${CMAKE_CURRENT_BINARY_DIR}/md_bad3_key.json --test-set specimen.seed=2)
+set_tests_properties(cli_make_dataset_test_set_specimen PROPERTIES PASS_REGULAR_EXPRESSION
+                     "^make-dataset: --test-set specimen.seed=2: a specimen key shapes the packing; give it with --set\n$")
 add_test(NAME cli_verify_measured_without_data COMMAND ${verify_exe} --suite measured --out ${CMAKE_CURRENT_BINARY_DIR}/vm_bad)
 set_tests_properties(cli_verify_measured_without_data PROPERTIES PASS_REGULAR_EXPRESSION "^verify: --suite measured needs --data DATASET\n$")
 add_test(NAME cli_verify_measured_malformed_data COMMAND ${verify_exe} --suite measured --data ${CMAKE_CURRENT_SOURCE_DIR}

@@ -33,6 +33,27 @@ execute_process(COMMAND ${MAKE_DATASET} --quick --pressures-MPa 0 --out ${OUT}/p
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "make-dataset failed (${rc}): ${err}")
 endif()
+# A base parameter mis-set: with --set the packing stage packs another specimen (it runs the contact
+# law), with --test-set the tests run on the base's packing, the loop's own (blind cases 16 and 17).
+file(READ ${OUT}/plain_key.json key)
+string(JSON base_packing GET "${key}" packing)
+foreach(how set test-set)
+  execute_process(COMMAND ${MAKE_DATASET} --quick --pressures-MPa 0 --out ${OUT}/kskn_${how} --key ${OUT}/kskn_${how}_key.json
+                          --${how} contact.ks_kn=0.3 RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "make-dataset --${how} failed (${rc}): ${err}")
+  endif()
+  file(READ ${OUT}/kskn_${how}_key.json key)
+  string(JSON packing_${how} GET "${key}" packing)
+  string(JSON ks_kn_${how} GET "${key}" parameters contact ks_kn)
+  if(NOT ks_kn_${how} EQUAL 0.3)
+    message(FATAL_ERROR "make-dataset --${how} contact.ks_kn=0.3 ran the tests at K_s/K_n ${ks_kn_${how}}")
+  endif()
+endforeach()
+if(NOT packing_test-set STREQUAL base_packing OR packing_set STREQUAL base_packing)
+  message(FATAL_ERROR "packings: base ${base_packing}, --test-set ${packing_test-set} (should be the base's), --set ${packing_set} (another)")
+endif()
+
 execute_process(COMMAND ${VERIFY} --suite measured --quick --data ${OUT}/plain --out ${OUT}/loop
                 RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_VARIABLE log)
 if(NOT rc EQUAL 0)

@@ -1,6 +1,6 @@
 // make-dataset: a measured-looking dataset made by the model, for testing the measured-data loop
 // blind (issue 13).
-//   make-dataset --out DIR --key FILE [--effect NAME=VALUE]... [--set key=value]...
+//   make-dataset --out DIR --key FILE [--effect NAME=VALUE]... [--set key=value]... [--test-set key=value]...
 //                [--pressures-MPa 0,10,20] [--noise-fraction 0.01] [--noise-seed S] [--points N]
 //                [--strain-measure platen|gauge] [--load-cell-offset-MPa X] [--confining-label-factor F]
 //                [--lateral-strain] [--quick] [--jobs J]
@@ -10,6 +10,11 @@
 // full scale to both coordinates of every point (the size of real digitized data: about 1%), and
 // writes DIR in the dataset format of data/README.md. Nothing in DIR names an effect, a distortion
 // or the parameters: they go to the key FILE (JSON), which must lie outside DIR.
+// --test-set sets an input key after the specimen is packed: the packing is the one the base
+// parameters make (the loop's, when the rest of the input is its), the tests run with the key. The
+// packing stage runs the contact law (Sec. 2.1), so --set contact.ks_kn=0.3 packs another specimen
+// as well as mis-setting the test (blind case 16); --test-set contact.ks_kn=0.3 mis-sets only the
+// test (case 17). specimen.* keys shape the packing and are refused here.
 // --effect NAME=VALUE sets an effect by its loop parameter (calibration/effect_candidates.hpp:
 // e.g. machine_compliance=0.3 is k_specimen / k_machine 0.3); --set effects.* sets any effect key.
 // Distortions outside the catalogue: --load-cell-offset-MPa adds X to every stress (a load cell
@@ -44,7 +49,7 @@ int main(int argc, char** argv) {
   CLI::App app{"make-dataset: a dataset the model made, with effects and distortions nobody declares in it (the "
                "measured-data loop's blind tests)"};
   std::string out, key, strain_measure = "platen";
-  std::vector<std::string> overrides, effects;
+  std::vector<std::string> overrides, test_overrides, effects;
   std::vector<double> pressures_MPa{0, 10, 20};
   double noise_fraction = 0.01, load_cell_offset_MPa = 0.0, label_factor = 1.0;
   int points = 60, jobs = 0;
@@ -54,6 +59,9 @@ int main(int argc, char** argv) {
   app.add_option("--key", key, "JSON file for what made the dataset (outside --out)")->required();
   app.add_option("--effect", effects, "an effect by its loop parameter: NAME=VALUE (repeatable; make-dataset --help-effects)");
   app.add_option("--set", overrides, "an input key: section.key=value (repeatable)");
+  app.add_option("--test-set", test_overrides,
+                 "an input key set after the specimen is packed (the base's packing, the tests with it): section.key=value "
+                 "(repeatable; not specimen.*)");
   app.add_option("--pressures-MPa", pressures_MPa, "confinements, MPa")->delimiter(',')->capture_default_str();
   app.add_option("--noise-fraction", noise_fraction, "noise sd as a fraction of full scale, both axes")
       ->check(CLI::Range(0.0, 0.2))->capture_default_str();
@@ -90,7 +98,14 @@ int main(int argc, char** argv) {
       pressures.push_back(p * 1e6);
     }
     overrides = calibration::loop_overrides(quick, overrides);  // the loop's own test settings
-    dem::Parameters p = dem::read_parameters("", overrides);
+    for (const std::string& t : test_overrides)
+      if (t.rfind("specimen.", 0) == 0)
+        throw dem::InputError("make-dataset: --test-set " + t + ": a specimen key shapes the packing; give it with --set");
+    // The packing from the input without the test's keys, the tests with them.
+    const dem::Parameters packed = dem::read_parameters("", overrides);
+    std::vector<std::string> all_overrides = overrides;
+    all_overrides.insert(all_overrides.end(), test_overrides.begin(), test_overrides.end());
+    dem::Parameters p = dem::read_parameters("", all_overrides);
     jobs = calibration::jobs_or_cores(jobs);
     // Every --effect checked before anything runs: (candidate, value).
     std::vector<std::pair<const calibration::EffectCandidate*, double>> planted;
@@ -112,8 +127,8 @@ int main(int argc, char** argv) {
                                 c.catalogue_effect() + "; plant one of them");
       planted.emplace_back(&c, v);
     }
-    const dem::Particles packing = dem::make_specimen(p);
-    nlohmann::json key_json = {{"effects", nlohmann::json::object()}, {"overrides", overrides}};
+    const dem::Particles packing = dem::make_specimen(packed);
+    nlohmann::json key_json = {{"effects", nlohmann::json::object()}, {"overrides", overrides}, {"test_overrides", test_overrides}};
     if (!planted.empty()) {
       const double E = calibration::compliance_reference_E(packing, p, jobs);  // what the compliance ratio is against
       key_json["specimen_E_Pa"] = E;
