@@ -118,6 +118,17 @@ TEST(MeasuredLoop, FitsAStiffnessRatioTheStartMisses) {
   // just outside that interval, which is a 1-sd span; chi2 19.8 against 126.6 at the start.)
   EXPECT_FALSE(f.interval.lo_open || f.interval.hi_open);
   EXPECT_EQ(o.fitted.contact.ks_kn, f.value);
+  // The report says how the value was chosen: the least chi2 tried, or the parabola's vertex, run
+  // there and so one of the values tried, inside their span.
+  const auto least = std::min_element(f.path.begin(), f.path.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
+  if (f.at_vertex) {
+    EXPECT_GT(f.value, f.path.front().first);
+    EXPECT_LT(f.value, f.path.back().first);
+    EXPECT_TRUE(std::any_of(f.path.begin(), f.path.end(), [&](const auto& t) { return t.first == f.value && t.second == f.chi2_value; }));
+  } else {
+    EXPECT_EQ(f.value, least->first);
+    EXPECT_EQ(f.chi2_value, least->second);
+  }
   EXPECT_EQ(o.verdict, "nothing_added") << o.base.all.value << " against " << o.chi2_95;
 }
 

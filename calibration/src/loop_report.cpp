@@ -153,7 +153,8 @@ json to_json(const LoopOutcome& o) {
                                   {"interval_open", {f.interval.lo_open, f.interval.hi_open}},
                                   {"chi2_start", f.chi2_start}, {"chi2_value", f.chi2_value},
                                   {"chi2_scatter_sd", or_null(f.chi2_scatter_sd)}, {"E_c_scale", f.E_scale},
-                                  {"strength_scale", f.strength_scale}, {"path", path}, {"path_segments", f.path_segments}};
+                                  {"strength_scale", f.strength_scale}, {"path", path}, {"path_segments", f.path_segments},
+                                  {"chosen_at", f.at_vertex ? "parabola_vertex" : "least_chi2"}};
                     }()}}},
           {"model_scatter", {{"realizations", realizations_name(o.realizations)},
                              {"peak_sd_MPa", [&] {
@@ -230,8 +231,12 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
        << " (values chi2 does not tell from it: " << f4(f.interval.lo) << (f.interval.lo_open ? " (open)" : "") << " to "
        << f4(f.interval.hi) << (f.interval.hi_open ? " (open)" : "") << "), chi2 " << f4(f.chi2_value) << " against "
        << f4(f.chi2_start) << " at the start's " << f4(f.start) << " (chi2's sd between the start's realizations "
-       << f4(f.chi2_scatter_sd) << "); E_c x" << f4(f.E_scale) << " and strengths x" << f4(f.strength_scale)
-       << " there. Tried (K_s/K_n: chi2"
+       << f4(f.chi2_scatter_sd) << "); E_c x" << f4(f.E_scale) << " and strengths x" << f4(f.strength_scale) << " there. "
+       << (f.at_vertex ? "Chosen at the vertex of the least-squares parabola through the least chi2 tried and its neighbours, "
+                         "run there: each value's chi2 is one realization's, so the least of them is biased low, and the "
+                         "vertex's own run may read above it."
+                       : "Chosen at the least chi2 tried.")
+       << " Tried (K_s/K_n: chi2"
        << (f.path_segments != o.base.all.segments
                ? " over the " + std::to_string(f.path_segments) + " terms any value read, one a value lacks counted as the worst reading of it"
                : "")

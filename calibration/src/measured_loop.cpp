@@ -594,7 +594,7 @@ private:
           const double ratio = std::exp(u);
           return rescaled("fit", "K_s/K_n " + label_number(ratio), k, 2, [&](const Scales& s) { return at_ratio(ratio, s); });
         },
-        Chi2Tests::all)];
+        Chi2Tests::all, &f.at_vertex)];
     f.chi2_start = tried.front().chi2;  // compared with the other values', as the path
     f.path_segments = best.segments;
     std::vector<std::pair<double, double>> search_points;
@@ -708,9 +708,9 @@ private:
   // vertex of parabola_minimum. at(u, k) runs u with the scales k (a warm start in, re-fitted
   // out); what is minimised is the chi2 of `tests`, every value's compared with all the values
   // tried (comparable_chi_square: restated as each value is added). Returns the index in `tried`
-  // of the value chosen: the vertex's run, else the least chi2.
+  // of the value chosen: the vertex's run (at_vertex true), else the least chi2.
   std::size_t search(std::vector<Tried>& tried, double u_start, double ulo, double uhi, double chi2_sd, int evaluations,
-                     const std::function<LoopRun(double, Scales&)>& at, Chi2Tests tests) {
+                     const std::function<LoopRun(double, Scales&)>& at, Chi2Tests tests, bool* at_vertex = nullptr) {
     // Values closer than min_step to one tried are not tried: the chi2 of a chaotic specimen is
     // noisy (the base's realizations differ by several units), so near values tell nothing apart.
     const double min_step = 0.05 * (uhi - ulo);
@@ -775,6 +775,7 @@ private:
     if (const std::optional<double> v = chi2_sd >= 1.0 ? parabola_minimum(search_points()) : std::nullopt) {
       try_u(*v);
       best = std::min_element(tried.begin(), tried.end(), [&](const Tried& x, const Tried& y) { return std::abs(x.u - *v) < std::abs(y.u - *v); });
+      if (at_vertex) *at_vertex = true;
     }
     return static_cast<std::size_t>(best - tried.begin());
   }
