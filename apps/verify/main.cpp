@@ -90,7 +90,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--fit-ks-kn", fit_ks_kn,
                "measured: fit K_s/K_n in the base fit too (a search on ln K_s/K_n over [0.02, 1], E_c and the bond "
-               "strengths re-fitted at each value; default: the input's)");
+               "strengths re-fitted at each value; default: the input's). Fitted ahead of the trace it can take up an "
+               "effect's stiffness signature (blind end non-flatness, end friction, bond moments: README)");
   app.add_option("--jobs", jobs, "measured: tests at once (default: the number of cores)")->check(CLI::Range(1, 1024));
   app.add_flag("--quick", quick, "lower fidelity: 2 seeds, a cross instead of the full Liao grid, no size study (CI)");
   app.add_option("--set", overrides, "override an input key: section.key=value (repeatable)");
