@@ -232,9 +232,9 @@ void write_loop_report(const std::string& dir_in, const Dataset& data, const Loo
        << f4(f.interval.hi) << (f.interval.hi_open ? " (open)" : "") << "), chi2 " << f4(f.chi2_value) << " against "
        << f4(f.chi2_start) << " at the start's " << f4(f.start) << " (chi2's sd between the start's realizations "
        << f4(f.chi2_scatter_sd) << "); E_c x" << f4(f.E_scale) << " and strengths x" << f4(f.strength_scale) << " there. "
-       << (f.at_vertex ? "Chosen at the vertex of the least-squares parabola through the least chi2 tried and its neighbours, "
-                         "run there: each value's chi2 is one realization's, so the least of them is biased low, and the "
-                         "vertex's own run may read above it."
+       << (f.at_vertex ? "Chosen at the vertex of the least-squares parabola through the least chi2 tried and its neighbours "
+                         "(run there, or the value tried within half the search's least step of it): each value's chi2 is one "
+                         "realization's, so the least of them is biased low, and the run at the vertex may read above it."
                        : "Chosen at the least chi2 tried.")
        << " Tried (K_s/K_n: chi2"
        << (f.path_segments != o.base.all.segments

@@ -1119,7 +1119,7 @@ ChiSquare sum_of_terms(const std::vector<double>& terms, const std::vector<bool>
 
 ChiSquare chi_square_of(const LoopRun& r, Chi2Tests tests) {
   if (r.term_held_out.size() != r.terms.size()) throw std::invalid_argument("chi_square_of: a run's terms and their held-out flags differ in number");
-  return sum_of_terms(r.terms, r.term_held_out, std::vector<double>(r.terms.size(), NAN), tests);
+  return sum_of_terms(r.terms, r.term_held_out, r.terms, tests);  // a term it lacks is NaN in its place too
 }
 
 std::vector<ChiSquare> comparable_chi_square(const std::vector<const LoopRun*>& runs, Chi2Tests tests) {

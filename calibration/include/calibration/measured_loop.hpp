@@ -205,9 +205,10 @@ struct StiffnessRatioFit {
   double E_scale = 1.0, strength_scale = 1.0;
   std::vector<std::pair<double, double>> path;  // (K_s/K_n, chi2 over every test), by K_s/K_n
   int path_segments = 0;  // the terms path's chi2 (and chi2_value) sum: any value tried has (comparable_chi_square)
-  // Whether value is parabola_minimum's vertex (run there) rather than the least chi2 tried: its
-  // run is one realization, so its chi2 can stand above the least (blind case 1, stop 42: 25.7 at
-  // the vertex 0.060 against 8.9 at the start's 0.085, whose realizations read 8.9-18.3).
+  // Whether value is parabola_minimum's vertex (run there, or the value tried within half the
+  // search's least step of it) rather than the least chi2 tried: its run is one realization, so
+  // its chi2 can stand above the least (blind case 1, stop 42: 25.7 at the vertex 0.060 against
+  // 8.9 at the start's 0.085, whose realizations read 8.9-18.3).
   bool at_vertex = false;
 };
 
